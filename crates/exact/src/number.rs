@@ -1,0 +1,248 @@
+//! Rational numbers as CG:SHOP writes them, and the simplest rational in an interval.
+//!
+//! The reader accepts what the official C++ parser (`str_to_exact` in `cgshop2025_pyutils`)
+//! accepts: surrounding whitespace, a leading `+`, leading zeros, a sign on the numerator or
+//! on the denominator (`"2/-1"`), and integers of any length. It rejects a second `/`, a zero
+//! denominator, empty parts and any other character.
+
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+use thiserror::Error;
+
+/// Longest digit string accepted in one part of a coordinate. Longer numbers are refused
+/// with an error instead of making every later computation crawl (first-place solutions
+/// use at most 87 digits).
+pub const MAX_DIGITS: usize = 4096;
+
+/// Why a coordinate string is not a rational number.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum ParseNumberError {
+    /// The string (after trimming) is empty, or one side of the `/` is.
+    #[error("empty number")]
+    Empty,
+    /// A character other than digits, one `/`, signs, and surrounding whitespace.
+    #[error("unexpected character {0:?}")]
+    BadChar(char),
+    /// More than one `/`.
+    #[error("more than one '/'")]
+    TwoSlashes,
+    /// The denominator is zero.
+    #[error("zero denominator")]
+    ZeroDenominator,
+    /// More than [`MAX_DIGITS`] digits in a part.
+    #[error("number has {0} digits, more than the {MAX_DIGITS} accepted")]
+    TooLong(usize),
+}
+
+fn parse_integer_part(s: &str) -> Result<BigInt, ParseNumberError> {
+    let s = s.trim();
+    let s = s.strip_prefix('+').unwrap_or(s);
+    let (negative, digits) = match s.strip_prefix('-') {
+        Some(rest) => (true, rest.trim_start()),
+        None => (false, s),
+    };
+    if digits.is_empty() {
+        return Err(ParseNumberError::Empty);
+    }
+    if let Some(c) = digits.chars().find(|c| !c.is_ascii_digit()) {
+        return Err(ParseNumberError::BadChar(c));
+    }
+    let digits = digits.trim_start_matches('0');
+    if digits.len() > MAX_DIGITS {
+        return Err(ParseNumberError::TooLong(digits.len()));
+    }
+    let magnitude = if digits.is_empty() {
+        BigInt::zero()
+    } else {
+        BigInt::parse_bytes(digits.as_bytes(), 10).ok_or(ParseNumberError::Empty)?
+    };
+    Ok(if negative { -magnitude } else { magnitude })
+}
+
+/// Parses `"p"` or `"p/q"` (see the module docs for the accepted syntax).
+///
+/// ```
+/// use nonobtuse_exact::{parse_rational, format_rational};
+/// assert_eq!(format_rational(&parse_rational(" +0012/-8 ").unwrap()), "-3/2");
+/// assert!(parse_rational("1/0").is_err());
+/// ```
+pub fn parse_rational(s: &str) -> Result<BigRational, ParseNumberError> {
+    let mut parts = s.split('/');
+    let numerator = parse_integer_part(parts.next().unwrap_or(""))?;
+    let denominator = match parts.next() {
+        None => BigInt::one(),
+        Some(d) => parse_integer_part(d)?,
+    };
+    if parts.next().is_some() {
+        return Err(ParseNumberError::TwoSlashes);
+    }
+    if denominator.is_zero() {
+        return Err(ParseNumberError::ZeroDenominator);
+    }
+    Ok(BigRational::new(numerator, denominator))
+}
+
+/// Writes a reduced `"p"` or `"p/q"` with `q > 0`.
+pub fn format_rational(r: &BigRational) -> String {
+    // `BigRational` is always kept reduced with a positive denominator.
+    if r.denom().is_one() {
+        r.numer().to_string()
+    } else {
+        format!("{}/{}", r.numer(), r.denom())
+    }
+}
+
+/// Orders rationals by simplicity: smaller denominator first, then smaller |numerator|.
+fn simpler(a: &BigRational, b: &BigRational) -> bool {
+    (a.denom(), a.numer().abs()) < (b.denom(), b.numer().abs())
+}
+
+/// Simplest rational strictly between `lo` and `hi` for `0 <= lo < hi` (`hi = None` is +∞).
+fn simplest_open_nonnegative(lo: &BigRational, hi: Option<&BigRational>) -> BigRational {
+    let floor = lo.floor();
+    let next = &floor + BigRational::one();
+    if hi.is_none_or(|h| &next < h) {
+        return next;
+    }
+    let hi = hi.expect("checked above");
+    // lo, hi in [floor, floor + 1]: continue with the reciprocals of the fractional parts.
+    let lo_frac = lo - &floor;
+    let hi_frac = hi - &floor;
+    let new_lo = hi_frac.recip();
+    let new_hi = if lo_frac.is_zero() {
+        None
+    } else {
+        Some(lo_frac.recip())
+    };
+    floor + simplest_open_nonnegative(&new_lo, new_hi.as_ref()).recip()
+}
+
+/// The simplest rational (smallest denominator, then smallest |numerator|) strictly between
+/// `lo` and `hi`. Returns `None` when `lo >= hi`.
+///
+/// ```
+/// use nonobtuse_exact::{parse_rational, simplest_between, format_rational};
+/// let lo = parse_rational("31/100").unwrap();
+/// let hi = parse_rational("35/100").unwrap();
+/// assert_eq!(format_rational(&simplest_between(&lo, &hi).unwrap()), "1/3");
+/// ```
+pub fn simplest_between(lo: &BigRational, hi: &BigRational) -> Option<BigRational> {
+    if lo >= hi {
+        return None;
+    }
+    if lo.is_negative() && hi.is_positive() {
+        return Some(BigRational::zero());
+    }
+    if !hi.is_positive() {
+        return Some(-simplest_open_nonnegative(&-hi, Some(&-lo)));
+    }
+    Some(simplest_open_nonnegative(lo, Some(hi)))
+}
+
+/// The simplest rational in the closed interval `[lo, hi]`; `None` when `lo > hi`.
+pub fn simplest_in_closed(lo: &BigRational, hi: &BigRational) -> Option<BigRational> {
+    if lo > hi {
+        return None;
+    }
+    if lo == hi {
+        return Some(lo.clone());
+    }
+    let mut best = simplest_between(lo, hi).expect("lo < hi");
+    for end in [lo, hi] {
+        if simpler(end, &best) {
+            best = end.clone();
+        }
+    }
+    Some(best)
+}
+
+/// Number of bits in the numerator and denominator together: a size measure for candidate
+/// coordinates (the solver prefers short ones).
+pub fn bit_size(r: &BigRational) -> u64 {
+    r.numer().bits() + r.denom().bits()
+}
+
+/// Greatest common divisor helper re-exported for callers that build homogeneous forms.
+pub fn lcm(a: &BigInt, b: &BigInt) -> BigInt {
+    a.lcm(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(s: &str) -> BigRational {
+        parse_rational(s).unwrap()
+    }
+
+    #[test]
+    fn parses_official_forms() {
+        assert_eq!(q("4975"), BigRational::from_integer(4975.into()));
+        assert_eq!(format_rational(&q("52383/10")), "52383/10");
+        assert_eq!(format_rational(&q("2/-1")), "-2");
+        assert_eq!(format_rational(&q("-7/3")), "-7/3");
+        assert_eq!(format_rational(&q("  +000/5 ")), "0");
+        assert_eq!(format_rational(&q("6/4")), "3/2");
+        let big = "123456789012345678901234567890123456789";
+        assert_eq!(format_rational(&q(big)), big);
+    }
+
+    #[test]
+    fn rejects_malformed() {
+        assert_eq!(parse_rational(""), Err(ParseNumberError::Empty));
+        assert_eq!(parse_rational("1/"), Err(ParseNumberError::Empty));
+        assert_eq!(parse_rational("1/2/3"), Err(ParseNumberError::TwoSlashes));
+        assert_eq!(
+            parse_rational("5/0"),
+            Err(ParseNumberError::ZeroDenominator)
+        );
+        assert_eq!(parse_rational("1.5"), Err(ParseNumberError::BadChar('.')));
+        assert_eq!(parse_rational("1e3"), Err(ParseNumberError::BadChar('e')));
+        assert_eq!(parse_rational("--1"), Err(ParseNumberError::BadChar('-')));
+        let long = "9".repeat(MAX_DIGITS + 1);
+        assert_eq!(
+            parse_rational(&long),
+            Err(ParseNumberError::TooLong(MAX_DIGITS + 1))
+        );
+    }
+
+    #[test]
+    fn simplest_rational() {
+        let s = |a: &str, b: &str| simplest_between(&q(a), &q(b)).map(|r| format_rational(&r));
+        assert_eq!(s("0", "1").as_deref(), Some("1/2"));
+        assert_eq!(s("1/3", "1/2").as_deref(), Some("2/5"));
+        assert_eq!(s("-5/2", "-7/3").as_deref(), Some("-12/5"));
+        assert_eq!(s("-1/2", "3").as_deref(), Some("0"));
+        assert_eq!(s("3", "10").as_deref(), Some("4"));
+        assert_eq!(s("-10", "-3").as_deref(), Some("-4"));
+        assert_eq!(s("2", "2"), None);
+        assert_eq!(
+            format_rational(&simplest_in_closed(&q("1/3"), &q("1/2")).unwrap()),
+            "1/2"
+        );
+    }
+
+    #[test]
+    fn simplest_is_inside_and_minimal_on_small_grid() {
+        // Brute force: every fraction with denominator <= 6 in a small range.
+        let fracs: Vec<BigRational> = (1..=6i64)
+            .flat_map(|d| (-8..=8i64).map(move |n| BigRational::new(n.into(), d.into())))
+            .collect();
+        for lo in &fracs {
+            for hi in &fracs {
+                if lo >= hi {
+                    continue;
+                }
+                let s = simplest_between(lo, hi).unwrap();
+                assert!(lo < &s && &s < hi);
+                for f in &fracs {
+                    if lo < f && f < hi {
+                        assert!(!simpler(f, &s), "{f} simpler than {s} in ({lo}, {hi})");
+                    }
+                }
+            }
+        }
+    }
+}

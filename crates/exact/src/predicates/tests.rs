@@ -1,0 +1,293 @@
+use super::*;
+use crate::number::parse_rational;
+
+fn p(x: i64, y: i64) -> Point {
+    Point::from_i64(x, y)
+}
+
+fn q(x: &str, y: &str) -> Point {
+    Point::new(parse_rational(x).unwrap(), parse_rational(y).unwrap())
+}
+
+#[test]
+fn orientation_basic_and_collinear() {
+    assert_eq!(
+        orient(&p(0, 0), &p(1, 0), &p(0, 1)),
+        Orientation::CounterClockwise
+    );
+    assert_eq!(orient(&p(0, 0), &p(0, 1), &p(1, 0)), Orientation::Clockwise);
+    assert_eq!(orient(&p(0, 0), &p(2, 2), &p(5, 5)), Orientation::Collinear);
+    // Collinear with rational coordinates: (1/3, 1/3) on the diagonal.
+    assert_eq!(
+        orient(&p(0, 0), &p(3, 3), &q("1/3", "1/3")),
+        Orientation::Collinear
+    );
+    assert_eq!(
+        orient(
+            &p(0, 0),
+            &p(3, 3),
+            &q("1/3", "1000000000000001/3000000000000000")
+        ),
+        Orientation::CounterClockwise
+    );
+}
+
+#[test]
+fn orientation_near_2_pow_31_and_beyond() {
+    let m = (1i64 << 31) - 1;
+    assert_eq!(
+        orient(&p(-m, -m), &p(m, m), &p(m - 1, m - 1)),
+        Orientation::Collinear
+    );
+    assert_eq!(
+        orient(&p(-m, -m), &p(m, m), &p(m - 1, m)),
+        Orientation::CounterClockwise
+    );
+    assert_eq!(
+        orient(&p(-m, -m), &p(m, m), &p(m, m - 1)),
+        Orientation::Clockwise
+    );
+    // Beyond the i128 fast path: coordinates near 2^70 still exact.
+    let big = |s: &str| Point::new(parse_rational(s).unwrap(), parse_rational(s).unwrap());
+    let a = big("1180591620717411303424"); // 2^70
+    let b = big("2361183241434822606848"); // 2^71
+    assert_eq!(orient(&p(0, 0), &a, &b), Orientation::Collinear);
+    let off = Point::new(
+        parse_rational("2361183241434822606848").unwrap(),
+        parse_rational("2361183241434822606849").unwrap(),
+    );
+    assert_eq!(orient(&p(0, 0), &a, &off), Orientation::CounterClockwise);
+}
+
+#[test]
+fn hundred_digit_denominators() {
+    let den = format!("1{}", "0".repeat(99));
+    let third = format!("{}/{}", "3".repeat(99), den); // 0.333…3 (99 threes)
+    let x = q(&third, &third);
+    assert_eq!(orient(&p(0, 0), &p(1, 1), &x), Orientation::Collinear);
+    let y = q(&third, &format!("{}4/{}0", "3".repeat(99), den));
+    assert_eq!(
+        orient(&p(0, 0), &p(1, 1), &y),
+        Orientation::CounterClockwise
+    );
+    // A foot of perpendicular with a huge denominator still makes an exact right angle.
+    let a = q(&format!("1/{den}"), "0");
+    let b = q("7", &format!("3/{den}"));
+    let c = q("2", "5");
+    let f = Point::foot(&c, &a, &b).unwrap();
+    assert_eq!(angle_at(&c, &f, &a), AngleClass::Right);
+    assert_eq!(on_segment(&f, &a, &b), SegmentPosition::Interior);
+}
+
+#[test]
+fn exact_right_angles() {
+    assert_eq!(angle_at(&p(4, 0), &p(0, 0), &p(0, 3)), AngleClass::Right);
+    assert_eq!(angle_at(&p(4, 0), &p(0, 0), &p(-1, 3)), AngleClass::Obtuse);
+    assert_eq!(angle_at(&p(4, 0), &p(0, 0), &p(1, 3)), AngleClass::Acute);
+    // Foot of the altitude from (2,5) onto the segment (0,0)-(7,3): denominator 58.
+    let f = Point::foot(&p(2, 5), &p(0, 0), &p(7, 3)).unwrap();
+    assert!(!f.is_integral());
+    assert_eq!(angle_at(&p(2, 5), &f, &p(7, 3)), AngleClass::Right);
+    assert_eq!(angle_at(&p(2, 5), &f, &p(0, 0)), AngleClass::Right);
+    let m = (1i64 << 31) - 1;
+    assert_eq!(angle_at(&p(m, 0), &p(0, 0), &p(0, m)), AngleClass::Right);
+    assert_eq!(angle_at(&p(m, 2), &p(0, 0), &p(-1, m)), AngleClass::Acute);
+    assert_eq!(angle_at(&p(m, 1), &p(0, 0), &p(-1, m)), AngleClass::Right);
+}
+
+#[test]
+fn cocircular_points() {
+    // A rectangle's four corners are cocircular.
+    assert_eq!(
+        incircle(&p(0, 0), &p(5, 0), &p(5, 3), &p(0, 3)),
+        CircleSide::On
+    );
+    assert_eq!(
+        incircle(&p(0, 0), &p(5, 3), &p(5, 0), &p(0, 3)),
+        CircleSide::On
+    );
+    assert_eq!(
+        incircle(&p(0, 0), &p(5, 0), &p(5, 3), &p(1, 1)),
+        CircleSide::Inside
+    );
+    assert_eq!(
+        incircle(&p(0, 0), &p(5, 3), &p(5, 0), &p(1, 1)),
+        CircleSide::Inside
+    );
+    assert_eq!(
+        incircle(&p(0, 0), &p(5, 0), &p(5, 3), &p(9, 9)),
+        CircleSide::Outside
+    );
+    // Unit circle points with rational coordinates (3/5, 4/5), (-4/5, 3/5), ...
+    let c = [
+        q("1", "0"),
+        q("3/5", "4/5"),
+        q("-4/5", "3/5"),
+        q("-5/13", "-12/13"),
+    ];
+    assert_eq!(incircle(&c[0], &c[1], &c[2], &c[3]), CircleSide::On);
+    assert_eq!(
+        incircle(&c[0], &c[1], &c[2], &q("0", "0")),
+        CircleSide::Inside
+    );
+    // Large coordinates (beyond the i128 incircle path).
+    let m = (1i64 << 31) - 1;
+    assert_eq!(
+        incircle(&p(-m, -m), &p(m, -m), &p(m, m), &p(-m, m)),
+        CircleSide::On
+    );
+    assert_eq!(
+        incircle(&p(-m, -m), &p(m, -m), &p(m, m), &p(-m + 1, m)),
+        CircleSide::Inside
+    );
+    assert_eq!(
+        incircle(&p(-m, -m), &p(m, -m), &p(m, m), &p(-m - 1, m)),
+        CircleSide::Outside
+    );
+}
+
+#[test]
+fn diametral_disk() {
+    assert_eq!(diametral_side(&p(0, 0), &p(4, 0), &p(2, 2)), CircleSide::On);
+    assert_eq!(
+        diametral_side(&p(0, 0), &p(4, 0), &p(2, 1)),
+        CircleSide::Inside
+    );
+    assert_eq!(
+        diametral_side(&p(0, 0), &p(4, 0), &p(2, 3)),
+        CircleSide::Outside
+    );
+}
+
+#[test]
+fn points_on_segments() {
+    assert_eq!(
+        on_segment(&p(2, 1), &p(0, 0), &p(4, 2)),
+        SegmentPosition::Interior
+    );
+    assert_eq!(
+        on_segment(&p(4, 2), &p(0, 0), &p(4, 2)),
+        SegmentPosition::Endpoint
+    );
+    assert_eq!(
+        on_segment(&p(6, 3), &p(0, 0), &p(4, 2)),
+        SegmentPosition::Off
+    );
+    assert_eq!(
+        on_segment(&p(2, 2), &p(0, 0), &p(4, 2)),
+        SegmentPosition::Off
+    );
+    assert_eq!(
+        on_segment(&q("4/3", "2/3"), &p(0, 0), &p(4, 2)),
+        SegmentPosition::Interior
+    );
+}
+
+#[test]
+fn segment_intersections() {
+    use SegmentIntersection as S;
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 4), &p(0, 4), &p(4, 0)),
+        S::Proper(p(2, 2))
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(3, 0), &p(1, 1), &p(2, -2)),
+        S::Proper(q("4/3", "0"))
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 4), &p(4, 4), &p(8, 0)),
+        S::Touch(p(4, 4))
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 0), &p(2, 0), &p(2, 5)),
+        S::Touch(p(2, 0))
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 0), &p(2, 0), &p(6, 0)),
+        S::Overlap
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 0), &p(4, 0), &p(6, 0)),
+        S::Touch(p(4, 0))
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 0), &p(5, 0), &p(6, 0)),
+        S::None
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 0), &p(0, 1), &p(4, 1)),
+        S::None
+    );
+    assert_eq!(
+        segment_intersection(&p(0, 0), &p(4, 0), &p(5, -1), &p(5, 1)),
+        S::None
+    );
+}
+
+#[test]
+fn polygons() {
+    // An L-shaped (non-convex) polygon, CCW.
+    let l = [p(0, 0), p(4, 0), p(4, 1), p(1, 1), p(1, 4), p(0, 4)];
+    assert_eq!(polygon_area2(&l), BigRational::from_integer(14.into()));
+    assert_eq!(
+        point_in_polygon(&q("1/2", "1/2"), &l),
+        PolygonPosition::Inside
+    );
+    assert_eq!(point_in_polygon(&p(2, 2), &l), PolygonPosition::Outside);
+    assert_eq!(point_in_polygon(&p(1, 2), &l), PolygonPosition::Boundary);
+    assert_eq!(point_in_polygon(&p(4, 0), &l), PolygonPosition::Boundary);
+    assert_eq!(point_in_polygon(&p(0, 5), &l), PolygonPosition::Outside);
+    assert_eq!(
+        point_in_polygon(&q("1/2", "4"), &l),
+        PolygonPosition::Boundary
+    );
+    // Ray through a vertex: (-1, 1) is left of the polygon on the line y = 1 through (4,1),(1,1).
+    assert_eq!(point_in_polygon(&p(-1, 1), &l), PolygonPosition::Outside);
+    assert_eq!(
+        point_in_polygon(&q("1/2", "1"), &l),
+        PolygonPosition::Inside
+    );
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn slow_orient(a: &Point, b: &Point, c: &Point) -> i8 {
+        let v = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+        if v.is_positive() {
+            1
+        } else if v.is_negative() {
+            -1
+        } else {
+            0
+        }
+    }
+
+    fn rat() -> impl Strategy<Value = BigRational> {
+        (-1_000_000i64..1_000_000, 1i64..1000)
+            .prop_map(|(n, d)| BigRational::new(n.into(), d.into()))
+    }
+
+    proptest! {
+        #[test]
+        fn filtered_orient_matches_rational_arithmetic(ax in rat(), ay in rat(), bx in rat(), by in rat(), t in rat()) {
+            let a = Point::new(ax, ay);
+            let b = Point::new(bx, by);
+            // c on the line through a and b (exact zero) or nudged off it.
+            let c = Point::lerp(&a, &b, &t);
+            prop_assert_eq!(orient_sign(&a, &b, &c), slow_orient(&a, &b, &c));
+            let c2 = Point::new(c.x().clone(), c.y() + BigRational::new(1.into(), 1_000_000_007.into()));
+            prop_assert_eq!(orient_sign(&a, &b, &c2), slow_orient(&a, &b, &c2));
+        }
+
+        #[test]
+        fn incircle_agrees_with_integer_path(pts in proptest::collection::vec((-50i64..50, -50i64..50), 4)) {
+            let [a, b, c, d] = [0, 1, 2, 3].map(|i| p(pts[i].0, pts[i].1));
+            // Same points scaled by 1/7 take the big-integer path; the answer must not change.
+            let s = |pt: &Point| Point::new(pt.x() / BigRational::from_integer(7.into()), pt.y() / BigRational::from_integer(7.into()));
+            prop_assert_eq!(incircle(&a, &b, &c, &d), incircle(&s(&a), &s(&b), &s(&c), &s(&d)));
+            prop_assert_eq!(angle_at(&a, &b, &c), angle_at(&s(&a), &s(&b), &s(&c)));
+        }
+    }
+}
