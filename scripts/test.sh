@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# All tests of the project: Rust (fmt, clippy, tests), wasm build, TypeScript typecheck, bundle,
+# TS unit tests (vitest) and the browser end-to-end tests (node:test + playwright-core + chromium).
+# Runs every stage even after a failure, prints a summary, exits non-zero if any stage failed.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+
+bash scripts/setup.sh || { echo "setup failed" >&2; exit 1; }
+
+failed=()
+passed=()
+run() {
+  local name="$1"; shift
+  printf '\n=== %s: %s\n' "$name" "$*"
+  local t0=$SECONDS
+  if "$@"; then
+    passed+=("$name")
+    printf '=== %s ok (%ss)\n' "$name" "$((SECONDS - t0))"
+  else
+    failed+=("$name")
+    printf '=== %s FAILED (%ss)\n' "$name" "$((SECONDS - t0))"
+  fi
+}
+
+run fmt cargo fmt --all --check
+run clippy cargo clippy --quiet --workspace --all-targets -- -D warnings
+run cargo-test cargo test --workspace
+# The e2e tests check downloaded files with the native verifier CLI (same profile as the tests).
+run cli-build cargo build --quiet --profile test -p nonobtuse-cli
+run wasm bash scripts/build-wasm.sh
+run tsc npx tsc --noEmit
+run vite-build npx vite build --logLevel warn
+run unit npx vitest run
+if [[ " ${failed[*]} " == *" wasm "* || " ${failed[*]} " == *" vite-build "* ]]; then
+  failed+=("e2e (skipped: build failed)")
+else
+  target_dir="${CARGO_TARGET_DIR:-target}"
+  export NONOBTUSE_CLI="${NONOBTUSE_CLI:-$target_dir/debug/nonobtuse}"
+  run e2e node --test --test-concurrency=1 tests/e2e/
+fi
+
+printf '\n=== stages passed: %s\n' "${passed[*]}"
+if [ ${#failed[@]} -gt 0 ]; then
+  printf '=== stages FAILED: %s\n' "${failed[*]}"
+  exit 1
+fi
+echo "=== all stages passed"
