@@ -1,1 +1,811 @@
-//! placeholder
+//! Exact constrained Delaunay triangulation over rational points: the solver's search state.
+//!
+//! A [`Cdt`] holds the triangulation of a region (a simple polygon given by input points)
+//! together with constraint segments, and lets the solver insert and remove Steiner points
+//! with exact predicates from `nonobtuse-exact`. Everything that decides geometry is exact.
+//!
+//! - **Structure.** Triangles are `[VertexId; 3]` in counter-clockwise order; edge `i` is the
+//!   edge opposite vertex `i`; each triangle knows its three neighbours, which of its edges lie
+//!   on a boundary or constraint segment, whether it lies inside the region, and its obtuse
+//!   corner (cached when the triangle is created). The triangulation covers the convex hull of
+//!   the input; triangles outside a non-convex boundary are kept but never count.
+//! - **Initial build.** `spade` triangulates the integer input (exact for integers below 2^53);
+//!   the result is imported and re-checked with exact predicates, flipping cocircular ties by
+//!   the obtuse rule below.
+//! - **Cocircular ties.** When the four points of an edge's quadrilateral are cocircular, the
+//!   edge is flipped only if that strictly lowers the number of obtuse triangles among the
+//!   two. Every flip lowers (lifted volume, obtuse count) lexicographically, so flipping stops.
+//! - **Undo journal.** [`Cdt::checkpoint`] / [`Cdt::rollback`] / [`Cdt::commit`], nestable:
+//!   while a checkpoint is open every change is journaled, and a rollback restores the exact
+//!   prior state, ids and free lists included.
+//!
+//! ```
+//! use nonobtuse_cdt::Cdt;
+//! use nonobtuse_exact::Point;
+//! let pts = vec![
+//!     Point::from_i64(0, 0),
+//!     Point::from_i64(4, 0),
+//!     Point::from_i64(4, 3),
+//!     Point::from_i64(0, 3),
+//! ];
+//! let mut cdt = Cdt::new(pts, &[0, 1, 2, 3], &[]).unwrap();
+//! assert_eq!(cdt.region_triangles().len(), 2);
+//! assert_eq!(cdt.obtuse_count(), 0);
+//! let c = cdt.checkpoint();
+//! cdt.insert(Point::from_i64(1, 1)).unwrap();
+//! assert_eq!(cdt.region_triangles().len(), 4);
+//! cdt.rollback(c);
+//! assert_eq!(cdt.region_triangles().len(), 2);
+//! cdt.check_invariants().unwrap();
+//! ```
+
+#![deny(rustdoc::broken_intra_doc_links)]
+#![warn(missing_docs)]
+
+mod build;
+mod check;
+mod ops;
+
+use nonobtuse_exact::{AngleClass, Point, angle_at};
+use thiserror::Error;
+
+/// Id of a vertex. Input vertices are `0..num_input`; Steiner ids follow and are reused
+/// after removal.
+pub type VertexId = u32;
+/// Id of a triangle slot. Ids of dead triangles are reused.
+pub type TriId = u32;
+
+pub(crate) const NONE: u32 = u32::MAX;
+pub(crate) const NO_OBTUSE: u8 = 3;
+pub(crate) const F_REGION: u8 = 1 << 3;
+pub(crate) const F_ALIVE: u8 = 1 << 4;
+
+/// `(i + 1) % 3`.
+#[inline]
+pub(crate) fn nx(i: usize) -> usize {
+    [1, 2, 0][i]
+}
+/// `(i + 2) % 3`.
+#[inline]
+pub(crate) fn pv(i: usize) -> usize {
+    [2, 0, 1][i]
+}
+
+/// Where a point lies in the triangulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Location {
+    /// The point is this vertex.
+    Vertex(VertexId),
+    /// The point lies in the interior of edge `edge` of triangle `tri` (a region triangle
+    /// whenever one of the two sides is in the region).
+    Edge {
+        /// A triangle having the edge.
+        tri: TriId,
+        /// The edge index in `tri` (opposite vertex `edge`).
+        edge: u8,
+    },
+    /// The point lies in the interior of this region triangle.
+    Triangle(TriId),
+    /// The point is not in the closed region.
+    Outside,
+}
+
+/// Failure to build the initial triangulation.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum CdtError {
+    /// The initial build needs integers exactly representable in f64.
+    #[error(
+        "point {index} {point}: the initial triangulation needs integer coordinates below 2^53 in magnitude"
+    )]
+    UnsupportedCoordinates {
+        /// Input index.
+        index: usize,
+        /// The point, printed exactly.
+        point: String,
+    },
+    /// Two input points coincide.
+    #[error("points {first} and {second} coincide at {point}")]
+    DuplicatePoint {
+        /// Smaller index.
+        first: usize,
+        /// Larger index.
+        second: usize,
+        /// The point.
+        point: String,
+    },
+    /// The boundary cycle has fewer than three vertices.
+    #[error("the region boundary has {0} vertices; at least 3 are needed")]
+    BoundaryTooShort(usize),
+    /// An index does not name an input point.
+    #[error("{what} refers to point {index}, but there are only {count} points")]
+    IndexOutOfRange {
+        /// Which list held the index.
+        what: String,
+        /// The bad index.
+        index: usize,
+        /// Number of points.
+        count: usize,
+    },
+    /// A segment has equal endpoints.
+    #[error("{what} has both endpoints at point {index}")]
+    DegenerateSegment {
+        /// Which segment.
+        what: String,
+        /// The endpoint.
+        index: usize,
+    },
+    /// Two segments cross (or overlap) away from input points.
+    #[error("segment from point {a} to point {b} crosses another boundary or constraint segment")]
+    CrossingSegments {
+        /// First endpoint.
+        a: usize,
+        /// Second endpoint.
+        b: usize,
+    },
+    /// All points are collinear.
+    #[error("all input points are collinear: there is no triangle")]
+    Collinear,
+    /// The boundary does not enclose any triangle.
+    #[error("the region boundary encloses no triangle")]
+    EmptyRegion,
+    /// A bug or an unexpected result from the initial triangulator.
+    #[error("internal error while building the triangulation: {0}")]
+    Internal(String),
+}
+
+/// Failure to insert a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+pub enum InsertError {
+    /// The point is not in the closed region.
+    #[error("the point lies outside the region")]
+    Outside,
+    /// The point coincides with an existing vertex.
+    #[error("the point coincides with vertex {0}")]
+    Duplicate(VertexId),
+}
+
+/// Failure to remove a vertex.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum RemoveError {
+    /// Input vertices cannot be removed.
+    #[error("vertex {0} is an input vertex and cannot be removed")]
+    NotSteiner(VertexId),
+    /// The vertex does not exist (never created or already removed).
+    #[error("vertex {0} does not exist")]
+    NoSuchVertex(VertexId),
+    /// The vertex cannot be removed while keeping every segment covered.
+    #[error("vertex {v} cannot be removed: {reason}")]
+    NotRemovable {
+        /// The vertex.
+        v: VertexId,
+        /// Why.
+        reason: String,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Tri {
+    pub(crate) v: [u32; 3],
+    pub(crate) n: [u32; 3],
+    /// bits 0..3: edge constrained; bit 3: region; bit 4: alive.
+    pub(crate) flags: u8,
+    /// Index of the obtuse corner, or `NO_OBTUSE`.
+    pub(crate) obtuse: u8,
+}
+
+impl Tri {
+    pub(crate) const DEAD: Tri = Tri {
+        v: [NONE; 3],
+        n: [NONE; 3],
+        flags: 0,
+        obtuse: NO_OBTUSE,
+    };
+    #[inline]
+    pub(crate) fn alive(&self) -> bool {
+        self.flags & F_ALIVE != 0
+    }
+    #[inline]
+    pub(crate) fn region(&self) -> bool {
+        self.flags & F_REGION != 0
+    }
+    #[inline]
+    pub(crate) fn cons(&self, i: usize) -> bool {
+        self.flags & (1 << i) != 0
+    }
+    #[inline]
+    pub(crate) fn set_cons(&mut self, i: usize, c: bool) {
+        if c {
+            self.flags |= 1 << i;
+        } else {
+            self.flags &= !(1 << i);
+        }
+    }
+    #[inline]
+    pub(crate) fn counts(&self) -> bool {
+        self.alive() && self.region() && self.obtuse != NO_OBTUSE
+    }
+    /// Index of vertex `v` in this triangle.
+    #[inline]
+    pub(crate) fn index_of(&self, v: u32) -> Option<usize> {
+        self.v.iter().position(|&w| w == v)
+    }
+}
+
+#[derive(Debug)]
+pub(crate) enum Undo {
+    Tri(u32, Tri),
+    TriPush,
+    FreeTriPop(u32),
+    FreeTriPush,
+    VTri(u32, u32),
+    VPoint(u32, Box<Point>),
+    VertPush,
+    FreeVertPop(u32),
+    FreeVertPush,
+}
+
+/// A mark in the undo journal; pass it back to [`Cdt::rollback`] or [`Cdt::commit`].
+#[derive(Debug)]
+#[must_use = "a checkpoint must be rolled back or committed"]
+pub struct Checkpoint {
+    mark: usize,
+    depth: usize,
+    obtuse: usize,
+    steiner: usize,
+    hint: u32,
+}
+
+/// The exact constrained Delaunay triangulation (see the crate documentation).
+#[derive(Debug)]
+pub struct Cdt {
+    pub(crate) points: Vec<Point>,
+    /// One incident live triangle per live vertex; `NONE` for dead vertices.
+    pub(crate) vtri: Vec<u32>,
+    pub(crate) num_input: usize,
+    pub(crate) tris: Vec<Tri>,
+    pub(crate) free_tris: Vec<u32>,
+    pub(crate) free_verts: Vec<u32>,
+    pub(crate) obtuse: usize,
+    pub(crate) steiner: usize,
+    pub(crate) hint: u32,
+    pub(crate) journal: Vec<Undo>,
+    pub(crate) depth: usize,
+    pub(crate) stack: Vec<(u32, u8)>,
+}
+
+impl Cdt {
+    /// Number of input vertices; they have ids `0..num_input`.
+    pub fn num_input(&self) -> usize {
+        self.num_input
+    }
+
+    /// The exact position of vertex `v` (of a removed vertex: its last position).
+    pub fn point(&self, v: VertexId) -> &Point {
+        &self.points[v as usize]
+    }
+
+    /// `v` is not an input vertex.
+    pub fn is_steiner(&self, v: VertexId) -> bool {
+        v as usize >= self.num_input
+    }
+
+    /// `v` is a live vertex.
+    pub fn is_vertex(&self, v: VertexId) -> bool {
+        (v as usize) < self.vtri.len() && self.vtri[v as usize] != NONE
+    }
+
+    /// One more than the largest vertex id ever used (live or dead).
+    pub fn max_vertex_id(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Number of triangle slots (live or dead); triangle ids are below this.
+    pub fn num_triangle_slots(&self) -> usize {
+        self.tris.len()
+    }
+
+    /// `t` is a live triangle.
+    pub fn is_triangle(&self, t: TriId) -> bool {
+        (t as usize) < self.tris.len() && self.tris[t as usize].alive()
+    }
+
+    /// Live Steiner vertex ids, ascending.
+    pub fn steiner_vertices(&self) -> Vec<VertexId> {
+        (self.num_input..self.vtri.len())
+            .filter(|&v| self.vtri[v] != NONE)
+            .map(|v| v as VertexId)
+            .collect()
+    }
+
+    /// Number of live Steiner vertices.
+    pub fn steiner_count(&self) -> usize {
+        self.steiner
+    }
+
+    /// Live triangles inside the region, ascending.
+    pub fn region_triangles(&self) -> Vec<TriId> {
+        (0..self.tris.len())
+            .filter(|&t| self.tris[t].alive() && self.tris[t].region())
+            .map(|t| t as TriId)
+            .collect()
+    }
+
+    /// All live triangles (inside or outside the region), ascending.
+    pub fn live_triangles(&self) -> Vec<TriId> {
+        (0..self.tris.len())
+            .filter(|&t| self.tris[t].alive())
+            .map(|t| t as TriId)
+            .collect()
+    }
+
+    /// The vertices of triangle `t`, counter-clockwise.
+    pub fn triangle(&self, t: TriId) -> [VertexId; 3] {
+        self.tris[t as usize].v
+    }
+
+    /// The three corner points of triangle `t`.
+    pub fn triangle_points(&self, t: TriId) -> [&Point; 3] {
+        let v = self.tris[t as usize].v;
+        [
+            &self.points[v[0] as usize],
+            &self.points[v[1] as usize],
+            &self.points[v[2] as usize],
+        ]
+    }
+
+    /// The neighbour across edge `i` (opposite vertex `i`); `None` on the convex hull.
+    pub fn neighbor(&self, t: TriId, i: u8) -> Option<TriId> {
+        let n = self.tris[t as usize].n[i as usize];
+        (n != NONE).then_some(n)
+    }
+
+    /// The index of the shared edge as seen from the neighbour across edge `i` of `t`.
+    pub fn mirror_edge(&self, t: TriId, i: u8) -> Option<u8> {
+        let u = self.neighbor(t, i)?;
+        self.tris[u as usize]
+            .n
+            .iter()
+            .position(|&w| w == t)
+            .map(|j| j as u8)
+    }
+
+    /// The endpoints of edge `i` of `t`, in the triangle's counter-clockwise order.
+    pub fn edge(&self, t: TriId, i: u8) -> [VertexId; 2] {
+        let tri = &self.tris[t as usize];
+        let i = i as usize;
+        [tri.v[nx(i)], tri.v[pv(i)]]
+    }
+
+    /// Edge `i` of `t` lies on a boundary or constraint segment.
+    pub fn is_constrained(&self, t: TriId, i: u8) -> bool {
+        self.tris[t as usize].cons(i as usize)
+    }
+
+    /// Edge `i` of `t` lies on the region boundary: it is constrained and exactly one side is
+    /// in the region.
+    pub fn edge_is_boundary(&self, t: TriId, i: u8) -> bool {
+        let tri = &self.tris[t as usize];
+        if !tri.cons(i as usize) {
+            return false;
+        }
+        let other = match self.neighbor(t, i) {
+            Some(u) => self.tris[u as usize].region(),
+            None => false,
+        };
+        tri.region() != other
+    }
+
+    /// `t` lies inside the region.
+    pub fn in_region(&self, t: TriId) -> bool {
+        self.tris[t as usize].region()
+    }
+
+    /// The obtuse corner of `t` (0, 1 or 2), if any.
+    pub fn obtuse_corner(&self, t: TriId) -> Option<u8> {
+        let o = self.tris[t as usize].obtuse;
+        (o != NO_OBTUSE).then_some(o)
+    }
+
+    /// Number of region triangles with an obtuse corner.
+    pub fn obtuse_count(&self) -> usize {
+        self.obtuse
+    }
+
+    /// Region triangles with an obtuse corner, ascending.
+    pub fn obtuse_triangles(&self) -> Vec<TriId> {
+        (0..self.tris.len())
+            .filter(|&t| self.tris[t].counts())
+            .map(|t| t as TriId)
+            .collect()
+    }
+
+    /// Edges of region triangles, each once as `[min, max]`, sorted.
+    pub fn region_edges(&self) -> Vec<[VertexId; 2]> {
+        let mut out = Vec::new();
+        for t in &self.tris {
+            if t.alive() && t.region() {
+                for i in 0..3 {
+                    let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
+                    out.push([a.min(b), a.max(b)]);
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Constrained edges (boundary and constraint sub-segments) of region triangles, each once
+    /// as `[min, max]`, sorted.
+    pub fn constrained_edges(&self) -> Vec<[VertexId; 2]> {
+        let mut out = Vec::new();
+        for t in &self.tris {
+            if t.alive() && t.region() {
+                for i in 0..3 {
+                    if t.cons(i) {
+                        let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
+                        out.push([a.min(b), a.max(b)]);
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The star of `v`: its incident live triangles in counter-clockwise order (for a vertex
+    /// on the convex hull, starting at the hull). Empty for a dead vertex.
+    pub fn vertex_triangles(&self, v: VertexId) -> Vec<TriId> {
+        let mut out = Vec::new();
+        self.star_into(v, &mut out);
+        out
+    }
+
+    /// The vertices adjacent to `v`, counter-clockwise (for a hull vertex, from one hull
+    /// neighbour to the other).
+    pub fn vertex_neighbors(&self, v: VertexId) -> Vec<VertexId> {
+        let star = self.vertex_triangles(v);
+        let mut out = Vec::with_capacity(star.len() + 1);
+        for (m, &t) in star.iter().enumerate() {
+            let tri = &self.tris[t as usize];
+            let k = tri.index_of(v).expect("star triangle contains v");
+            out.push(tri.v[nx(k)]);
+            if m + 1 == star.len() && tri.n[nx(k)] == NONE {
+                out.push(tri.v[pv(k)]);
+            }
+        }
+        out
+    }
+
+    /// One live triangle incident to `v`, if `v` is live.
+    pub fn vertex_triangle(&self, v: VertexId) -> Option<TriId> {
+        let t = *self.vtri.get(v as usize)?;
+        (t != NONE).then_some(t)
+    }
+
+    /// For a constrained edge `i` of `t`: the endpoints of the whole boundary/constraint
+    /// segment containing it, found by walking through collinear Steiner vertices with two
+    /// constrained edges. Ordered like [`Cdt::edge`].
+    pub fn segment_endpoints(&self, t: TriId, i: u8) -> Option<[VertexId; 2]> {
+        if !self.is_constrained(t, i) {
+            return None;
+        }
+        let [a, b] = self.edge(t, i);
+        let end_b = self.walk_segment(a, b);
+        let end_a = self.walk_segment(b, a);
+        Some([end_a, end_b])
+    }
+
+    /// Walks from edge `from → to` along the segment beyond `to` while `to` is Steiner.
+    fn walk_segment(&self, mut from: VertexId, mut to: VertexId) -> VertexId {
+        let mut star = Vec::new();
+        while self.is_steiner(to) {
+            self.star_into(to, &mut star);
+            let mut next = None;
+            for &s in &star {
+                let tri = &self.tris[s as usize];
+                let k = tri.index_of(to).expect("star");
+                for e in [nx(k), pv(k)] {
+                    if tri.cons(e) {
+                        // edge e connects `to` and the vertex other than to and tri.v[e]
+                        let w = if tri.v[nx(e)] == to {
+                            tri.v[pv(e)]
+                        } else {
+                            tri.v[nx(e)]
+                        };
+                        if w != from
+                            && nonobtuse_exact::orient(
+                                &self.points[from as usize],
+                                &self.points[to as usize],
+                                &self.points[w as usize],
+                            ) == nonobtuse_exact::Orientation::Collinear
+                        {
+                            next = Some(w);
+                        }
+                    }
+                }
+            }
+            match next {
+                Some(w) => {
+                    from = to;
+                    to = w;
+                }
+                None => break,
+            }
+        }
+        to
+    }
+
+    pub(crate) fn star_into(&self, v: VertexId, out: &mut Vec<TriId>) {
+        out.clear();
+        let Some(start) = self.vertex_triangle(v) else {
+            return;
+        };
+        // Rotate clockwise to the hull (or back to start).
+        let mut t = start;
+        loop {
+            let tri = &self.tris[t as usize];
+            let k = tri
+                .index_of(v)
+                .expect("vertex map points to an incident triangle");
+            let prev = tri.n[pv(k)];
+            if prev == NONE || prev == start {
+                break;
+            }
+            t = prev;
+        }
+        let first = t;
+        loop {
+            out.push(t);
+            let tri = &self.tris[t as usize];
+            let k = tri.index_of(v).expect("star triangle contains v");
+            let next = tri.n[nx(k)];
+            if next == NONE || next == first {
+                break;
+            }
+            t = next;
+            if out.len() > self.tris.len() {
+                break; // corrupted structure; check_invariants reports it
+            }
+        }
+    }
+
+    // ---------------------------------------------------------------- journal
+
+    /// Opens a checkpoint. While any checkpoint is open, every change is journaled.
+    pub fn checkpoint(&mut self) -> Checkpoint {
+        self.depth += 1;
+        Checkpoint {
+            mark: self.journal.len(),
+            depth: self.depth,
+            obtuse: self.obtuse,
+            steiner: self.steiner,
+            hint: self.hint,
+        }
+    }
+
+    /// Undoes everything since `c` (which must be the innermost open checkpoint), restoring
+    /// the exact prior state including ids and free lists.
+    pub fn rollback(&mut self, c: Checkpoint) {
+        assert_eq!(
+            c.depth, self.depth,
+            "rollback of a checkpoint that is not the innermost open one"
+        );
+        while self.journal.len() > c.mark {
+            match self.journal.pop().expect("journal entry") {
+                Undo::Tri(t, old) => self.tris[t as usize] = old,
+                Undo::TriPush => {
+                    self.tris.pop();
+                }
+                Undo::FreeTriPop(t) => self.free_tris.push(t),
+                Undo::FreeTriPush => {
+                    self.free_tris.pop();
+                }
+                Undo::VTri(v, old) => self.vtri[v as usize] = old,
+                Undo::VPoint(v, p) => self.points[v as usize] = *p,
+                Undo::VertPush => {
+                    self.points.pop();
+                    self.vtri.pop();
+                }
+                Undo::FreeVertPop(v) => self.free_verts.push(v),
+                Undo::FreeVertPush => {
+                    self.free_verts.pop();
+                }
+            }
+        }
+        self.obtuse = c.obtuse;
+        self.steiner = c.steiner;
+        self.hint = c.hint;
+        self.depth -= 1;
+    }
+
+    /// Keeps everything since `c` (which must be the innermost open checkpoint). Changes
+    /// stay journaled for enclosing checkpoints.
+    pub fn commit(&mut self, c: Checkpoint) {
+        assert_eq!(
+            c.depth, self.depth,
+            "commit of a checkpoint that is not the innermost open one"
+        );
+        self.depth -= 1;
+        if self.depth == 0 {
+            self.journal.clear();
+        }
+    }
+
+    /// Live triangles created or changed (new vertex triple) since `c`, ascending.
+    pub fn created_since(&self, c: &Checkpoint) -> Vec<TriId> {
+        let mut old: Vec<(u32, Option<[u32; 3]>)> = Vec::new();
+        let mut len = self.tris.len() as u32;
+        // Walk backwards so that the earliest entry per triangle wins (it holds the state at c).
+        let entries = &self.journal[c.mark.min(self.journal.len())..];
+        // Count pushes to know which ids were pushed.
+        let pushes = entries
+            .iter()
+            .filter(|e| matches!(e, Undo::TriPush))
+            .count() as u32;
+        let base = len - pushes;
+        for e in entries.iter() {
+            if let Undo::Tri(t, tri) = e
+                && *t < base
+            {
+                old.push((*t, tri.alive().then_some(tri.v)));
+            }
+        }
+        // Keep the first record per id.
+        let mut seen: Vec<(u32, Option<[u32; 3]>)> = Vec::with_capacity(old.len());
+        old.sort_by_key(|&(t, _)| t); // stable: first record first
+        for (t, v) in old {
+            if seen.last().map(|&(s, _)| s) != Some(t) {
+                seen.push((t, v));
+            }
+        }
+        let mut out = Vec::new();
+        for (t, v) in seen {
+            let now = &self.tris[t as usize];
+            if now.alive() && v != Some(now.v) {
+                out.push(t);
+            }
+        }
+        while len > base {
+            len -= 1;
+            if self.tris[len as usize].alive() {
+                out.push(len);
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    // ---------------------------------------------------------------- low-level mutation
+
+    #[inline]
+    pub(crate) fn log(&mut self, u: Undo) {
+        if self.depth > 0 {
+            self.journal.push(u);
+        }
+    }
+
+    /// Overwrites triangle slot `t`, keeping the obtuse count and the journal.
+    #[inline]
+    pub(crate) fn set_tri(&mut self, t: u32, new: Tri) {
+        let old = self.tris[t as usize];
+        if old.counts() {
+            self.obtuse -= 1;
+        }
+        if new.counts() {
+            self.obtuse += 1;
+        }
+        self.log(Undo::Tri(t, old));
+        self.tris[t as usize] = new;
+    }
+
+    #[inline]
+    pub(crate) fn set_neighbor(&mut self, t: u32, i: usize, n: u32) {
+        let mut tri = self.tris[t as usize];
+        tri.n[i] = n;
+        self.set_tri(t, tri);
+    }
+
+    /// In triangle `t`, replaces the neighbour pointer `old` by `new`.
+    #[inline]
+    pub(crate) fn replace_neighbor(&mut self, t: u32, old: u32, new: u32) {
+        if t == NONE {
+            return;
+        }
+        let tri = &self.tris[t as usize];
+        let i = tri
+            .n
+            .iter()
+            .position(|&w| w == old)
+            .expect("neighbour relation is mutual");
+        self.set_neighbor(t, i, new);
+    }
+
+    /// A new live triangle with its obtuse corner computed.
+    pub(crate) fn make_tri(&self, v: [u32; 3], n: [u32; 3], cons: [bool; 3], region: bool) -> Tri {
+        let mut flags = F_ALIVE;
+        for (i, &c) in cons.iter().enumerate() {
+            if c {
+                flags |= 1 << i;
+            }
+        }
+        if region {
+            flags |= F_REGION;
+        }
+        Tri {
+            v,
+            n,
+            flags,
+            obtuse: self.obtuse_of(v),
+        }
+    }
+
+    pub(crate) fn obtuse_of(&self, v: [u32; 3]) -> u8 {
+        let p = |i: usize| &self.points[v[i] as usize];
+        for i in 0..3 {
+            if angle_at(p(nx(i)), p(i), p(pv(i))) == AngleClass::Obtuse {
+                return i as u8;
+            }
+        }
+        NO_OBTUSE
+    }
+
+    pub(crate) fn alloc_tri(&mut self, tri: Tri) -> u32 {
+        if let Some(t) = self.free_tris.pop() {
+            self.log(Undo::FreeTriPop(t));
+            self.set_tri(t, tri);
+            t
+        } else {
+            let t = self.tris.len() as u32;
+            self.log(Undo::TriPush);
+            self.tris.push(tri);
+            if tri.counts() {
+                self.obtuse += 1;
+            }
+            t
+        }
+    }
+
+    pub(crate) fn kill_tri(&mut self, t: u32) {
+        self.set_tri(t, Tri::DEAD);
+        self.free_tris.push(t);
+        self.log(Undo::FreeTriPush);
+    }
+
+    #[inline]
+    pub(crate) fn set_vtri(&mut self, v: u32, t: u32) {
+        let old = self.vtri[v as usize];
+        if old != t {
+            self.log(Undo::VTri(v, old));
+            self.vtri[v as usize] = t;
+        }
+    }
+
+    pub(crate) fn alloc_vertex(&mut self, p: Point, t: u32) -> u32 {
+        if let Some(v) = self.free_verts.pop() {
+            self.log(Undo::FreeVertPop(v));
+            let old = std::mem::replace(&mut self.points[v as usize], p);
+            if self.depth > 0 {
+                self.journal.push(Undo::VPoint(v, Box::new(old)));
+            }
+            self.set_vtri(v, t);
+            v
+        } else {
+            let v = self.points.len() as u32;
+            self.log(Undo::VertPush);
+            self.points.push(p);
+            self.vtri.push(t);
+            v
+        }
+    }
+
+    pub(crate) fn kill_vertex(&mut self, v: u32) {
+        self.set_vtri(v, NONE);
+        self.free_verts.push(v);
+        self.log(Undo::FreeVertPush);
+    }
+}
+
+#[cfg(test)]
+mod tests;

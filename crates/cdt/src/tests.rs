@@ -1,0 +1,409 @@
+use super::*;
+use nonobtuse_exact::{BigInt, BigRational};
+use rand_core::{RngCore, SeedableRng};
+use rand_pcg::Pcg64;
+
+fn p(x: i64, y: i64) -> Point {
+    Point::from_i64(x, y)
+}
+
+fn rat(n: i64, d: i64) -> BigRational {
+    BigRational::new(BigInt::from(n), BigInt::from(d))
+}
+
+fn below(rng: &mut Pcg64, n: u64) -> u64 {
+    rng.next_u64() % n
+}
+
+#[derive(Debug, PartialEq)]
+struct State {
+    points: Vec<Point>,
+    vtri: Vec<u32>,
+    tris: Vec<Tri>,
+    free_tris: Vec<u32>,
+    free_verts: Vec<u32>,
+    obtuse: usize,
+    steiner: usize,
+    hint: u32,
+}
+
+fn state(c: &Cdt) -> State {
+    State {
+        points: c.points.clone(),
+        vtri: c.vtri.clone(),
+        tris: c.tris.clone(),
+        free_tris: c.free_tris.clone(),
+        free_verts: c.free_verts.clone(),
+        obtuse: c.obtuse,
+        steiner: c.steiner,
+        hint: c.hint,
+    }
+}
+
+fn square() -> Cdt {
+    Cdt::new(vec![p(0, 0), p(4, 0), p(4, 4), p(0, 4)], &[0, 1, 2, 3], &[]).unwrap()
+}
+
+/// An L-shaped region with a constraint, a collinear boundary vertex and an interior point.
+fn l_shape() -> Cdt {
+    let pts = vec![
+        p(0, 0),
+        p(50, 0),
+        p(100, 0),
+        p(100, 40),
+        p(40, 40),
+        p(40, 100),
+        p(0, 100),
+        p(20, 20),
+        p(70, 0), // on boundary edge 1-2
+        p(10, 80),
+    ];
+    Cdt::new(pts, &[0, 1, 2, 3, 4, 5, 6], &[[7, 9], [4, 7]]).unwrap()
+}
+
+#[test]
+fn square_build_insert_remove() {
+    let mut cdt = square();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.region_triangles().len(), 2);
+    let v = cdt.insert(p(1, 1)).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.region_triangles().len(), 4);
+    assert_eq!(cdt.steiner_vertices(), vec![v]);
+    assert_eq!(cdt.insert(p(1, 1)), Err(InsertError::Duplicate(v)));
+    assert_eq!(cdt.insert(p(5, 1)), Err(InsertError::Outside));
+    assert_eq!(cdt.insert(p(-1, 2)), Err(InsertError::Outside));
+    cdt.remove(v).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.region_triangles().len(), 2);
+    assert_eq!(cdt.steiner_count(), 0);
+    assert!(matches!(cdt.remove(0), Err(RemoveError::NotSteiner(0))));
+    assert!(matches!(cdt.remove(v), Err(RemoveError::NoSuchVertex(_))));
+}
+
+#[test]
+fn cocircular_tie_prefers_no_obtuse() {
+    // A, D, C, B on the circle x² + y² = 25; AC is a diameter, BD is not. Diagonal AC gives
+    // two right triangles, diagonal BD one obtuse triangle: the tie rule must pick AC.
+    let pts = vec![p(-5, 0), p(-4, -3), p(5, 0), p(3, 4)];
+    let cdt = Cdt::new(pts.clone(), &[0, 1, 2, 3], &[]).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.obtuse_count(), 0);
+    assert!(cdt.region_edges().contains(&[0, 2]));
+    // Same quadrilateral reached by insertion: start with A, D, C plus far corners, insert B.
+    let mut cdt = Cdt::new(
+        vec![p(-5, 0), p(-4, -3), p(5, 0), p(3, 4), p(0, 40)],
+        &[0, 1, 2, 3, 4],
+        &[],
+    )
+    .unwrap();
+    let v = cdt.insert(p(0, 5)).unwrap();
+    cdt.check_invariants().unwrap();
+    let _ = v;
+    // The square's two diagonals are both fine; no tie flip is needed or done.
+    let cdt = square();
+    assert_eq!(cdt.obtuse_count(), 0);
+}
+
+#[test]
+fn insert_on_boundary_edge_then_remove_rejoins() {
+    let mut cdt = square();
+    let before = cdt.constrained_edges();
+    let v = cdt.insert(Point::new(rat(4, 1), rat(7, 3))).unwrap();
+    cdt.check_invariants().unwrap();
+    let mid = cdt.constrained_edges();
+    assert!(mid.contains(&[1, v]) && mid.contains(&[2, v]));
+    assert!(!mid.contains(&[1, 2]));
+    // Segment endpoints are found through the Steiner vertex.
+    let t = cdt.vertex_triangles(v)[0];
+    let k = cdt.triangle(t).iter().position(|&w| w == v).unwrap();
+    let e = (0..3u8)
+        .find(|&e| e as usize != k && cdt.is_constrained(t, e))
+        .unwrap();
+    let mut ends = cdt.segment_endpoints(t, e).unwrap();
+    ends.sort();
+    assert_eq!(ends, [1, 2]);
+    assert!(cdt.edge_is_boundary(t, e));
+    cdt.remove(v).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.constrained_edges(), before);
+}
+
+#[test]
+fn insert_on_constraint_then_remove_rejoins() {
+    let mut cdt = l_shape();
+    cdt.check_invariants().unwrap();
+    let before = cdt.constrained_edges();
+    assert!(before.contains(&[7, 9]));
+    // (20,20)-(10,80): point at parameter 1/3 = (50/3, 40).
+    let q = Point::lerp(cdt.point(7), cdt.point(9), &rat(1, 3));
+    let v = cdt.insert(q).unwrap();
+    cdt.check_invariants().unwrap();
+    let mid = cdt.constrained_edges();
+    assert!(mid.contains(&[7, v]) && mid.contains(&[9, v]) && !mid.contains(&[7, 9]));
+    cdt.remove(v).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.constrained_edges(), before);
+}
+
+#[test]
+fn nonconvex_region_excludes_outer_triangles() {
+    let cdt = l_shape();
+    // The hull triangle region above/right of the notch at (40,40) is not in the region.
+    assert!(cdt.live_triangles().len() > cdt.region_triangles().len());
+    assert!(matches!(cdt.locate(&p(80, 80)), Location::Outside));
+    assert!(matches!(cdt.locate(&p(10, 5)), Location::Triangle(_)));
+    assert!(matches!(cdt.locate(&p(40, 70)), Location::Edge { .. }));
+    assert!(matches!(cdt.locate(&p(40, 40)), Location::Vertex(4)));
+    // Boundary (70,0) is an input point on a boundary edge: it split the edge.
+    let cons = cdt.constrained_edges();
+    assert!(cons.contains(&[1, 8]) && cons.contains(&[2, 8]) && !cons.contains(&[1, 2]));
+}
+
+/// A random point: in the bounding box, on a random edge, on a lattice, or on a circle.
+fn random_point(rng: &mut Pcg64, cdt: &Cdt, bbox: i64) -> Point {
+    match below(rng, 5) {
+        0 => {
+            let d = 1 + below(rng, 1000) as i64;
+            let x = below(rng, (bbox * d) as u64) as i64;
+            let y = below(rng, (bbox * d) as u64) as i64;
+            Point::new(rat(x, d), rat(y, d))
+        }
+        1 | 2 => {
+            let tris = cdt.region_triangles();
+            let t = tris[below(rng, tris.len() as u64) as usize];
+            // prefer constrained edges half of the time
+            let mut e = below(rng, 3) as u8;
+            if below(rng, 2) == 0
+                && let Some(c) = (0..3u8).find(|&i| cdt.is_constrained(t, i))
+            {
+                e = c;
+            }
+            let [a, b] = cdt.edge(t, e);
+            let m = 2 + below(rng, 7) as i64;
+            let k = 1 + below(rng, (m - 1) as u64) as i64;
+            Point::lerp(cdt.point(a), cdt.point(b), &rat(k, m))
+        }
+        3 => {
+            let x = below(rng, bbox as u64 + 1) as i64;
+            let y = below(rng, bbox as u64 + 1) as i64;
+            p(x, y)
+        }
+        _ => {
+            // rational point on the circle of radius r around (c, c)
+            let c = bbox / 2;
+            let r = bbox / 3;
+            let m = 1 + below(rng, 12) as i64;
+            let k = below(rng, 2 * m as u64 + 1) as i64 - m;
+            let t = rat(k, m);
+            let one = rat(1, 1);
+            let den = &one + &t * &t;
+            let cx = (&one - &t * &t) / &den;
+            let cy = (rat(2, 1) * &t) / &den;
+            let rr = rat(r, 1);
+            let (sx, sy) = if below(rng, 2) == 0 { (1, 1) } else { (-1, -1) };
+            Point::new(
+                rat(c, 1) + rat(sx, 1) * &rr * cx,
+                rat(c, 1) + rat(sy, 1) * &rr * cy,
+            )
+        }
+    }
+}
+
+fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    cdt.check_invariants().unwrap();
+    let mut inserted = 0;
+    let mut removed = 0;
+    for step in 0..steps {
+        let action = below(&mut rng, 10);
+        if action < 6 {
+            let q = random_point(&mut rng, &cdt, bbox);
+            let loc = cdt.locate(&q);
+            match cdt.insert(q.clone()) {
+                Ok(v) => {
+                    inserted += 1;
+                    assert_eq!(cdt.point(v), &q);
+                    assert!(!matches!(loc, Location::Outside | Location::Vertex(_)));
+                }
+                Err(InsertError::Outside) => assert_eq!(loc, Location::Outside),
+                Err(InsertError::Duplicate(v)) => {
+                    assert_eq!(cdt.point(v), &q);
+                    assert_eq!(loc, Location::Vertex(v));
+                }
+            }
+        } else if action < 8 {
+            let s = cdt.steiner_vertices();
+            if !s.is_empty() {
+                let v = s[below(&mut rng, s.len() as u64) as usize];
+                cdt.remove(v).unwrap_or_else(|e| panic!("step {step}: {e}"));
+                removed += 1;
+            }
+        } else {
+            // trial: a few operations then rollback (sometimes nested, sometimes committed)
+            let before = state(&cdt);
+            let c = cdt.checkpoint();
+            for _ in 0..1 + below(&mut rng, 4) {
+                let q = random_point(&mut rng, &cdt, bbox);
+                let _ = cdt.insert(q);
+            }
+            let inner = cdt.checkpoint();
+            let s = cdt.steiner_vertices();
+            if let Some(&v) = s.last() {
+                cdt.remove(v).unwrap();
+            }
+            let created = cdt.created_since(&inner);
+            for &t in &created {
+                assert!(cdt.is_triangle(t));
+            }
+            if below(&mut rng, 2) == 0 {
+                cdt.rollback(inner);
+            } else {
+                cdt.commit(inner);
+            }
+            cdt.check_invariants()
+                .unwrap_or_else(|e| panic!("step {step} inside trial: {e}"));
+            if below(&mut rng, 3) == 0 {
+                let mid = state(&cdt);
+                let mid_obtuse = cdt.obtuse_count();
+                cdt.commit(c);
+                assert_eq!(state(&cdt), mid);
+                assert_eq!(cdt.obtuse_count(), mid_obtuse);
+            } else {
+                cdt.rollback(c);
+                assert_eq!(state(&cdt), before, "step {step}: rollback");
+            }
+        }
+        cdt.check_invariants()
+            .unwrap_or_else(|e| panic!("seed {seed} step {step}: {e}"));
+    }
+    assert!(
+        inserted > steps / 10,
+        "too few successful inserts: {inserted}"
+    );
+    let _ = removed;
+}
+
+#[test]
+fn random_square() {
+    for seed in 0..6 {
+        let cdt = Cdt::new(
+            vec![p(0, 0), p(60, 0), p(60, 60), p(0, 60)],
+            &[0, 1, 2, 3],
+            &[],
+        )
+        .unwrap();
+        random_session(cdt, seed, 300, 60);
+    }
+}
+
+#[test]
+fn random_l_shape() {
+    for seed in 10..16 {
+        random_session(l_shape(), seed, 300, 100);
+    }
+}
+
+#[test]
+fn random_sliver() {
+    // A thin sliver polygon with collinear boundary vertices.
+    let pts = vec![p(0, 0), p(50, 1), p(100, 2), p(100, 3), p(0, 1)];
+    for seed in 20..23 {
+        let cdt = Cdt::new(pts.clone(), &[0, 1, 2, 3, 4], &[]).unwrap();
+        random_session(cdt, seed, 150, 100);
+    }
+}
+
+#[test]
+fn random_lattice() {
+    // A 6x6 lattice grid inside a square: many cocircular quadruples.
+    let mut pts = Vec::new();
+    for y in 0..6 {
+        for x in 0..6 {
+            pts.push(p(x * 10, y * 10));
+        }
+    }
+    let boundary: Vec<usize> = (0..6)
+        .chain((1..6).map(|y| y * 6 + 5))
+        .chain((0..5).rev().map(|x| 30 + x))
+        .chain((1..5).rev().map(|y| y * 6))
+        .collect();
+    let cdt = Cdt::new(pts.clone(), &boundary, &[]).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.region_triangles().len(), 50);
+    assert_eq!(cdt.obtuse_count(), 0);
+    for seed in 30..33 {
+        random_session(
+            Cdt::new(pts.clone(), &boundary, &[]).unwrap(),
+            seed,
+            200,
+            50,
+        );
+    }
+}
+
+#[test]
+fn large_coordinates() {
+    let m = (1i64 << 31) - 1;
+    let pts = vec![
+        p(-m, -m),
+        p(m, -m),
+        p(m, m),
+        p(-m, m),
+        p(3, -m),
+        p(12345, 6789),
+    ];
+    let mut cdt = Cdt::new(pts, &[0, 4, 1, 2, 3], &[]).unwrap();
+    cdt.check_invariants().unwrap();
+    let mut rng = Pcg64::seed_from_u64(7);
+    for _ in 0..100 {
+        let d = 1 + below(&mut rng, 1 << 20) as i64;
+        let x = (below(&mut rng, 1 << 62) as i64 % m) * 2 - m;
+        let y = (below(&mut rng, 1 << 62) as i64 % m) * 2 - m;
+        let q = Point::new(rat(x, d), rat(y, d));
+        let _ = cdt.insert(q);
+        cdt.check_invariants().unwrap();
+    }
+    for v in cdt.steiner_vertices() {
+        cdt.remove(v).unwrap();
+        cdt.check_invariants().unwrap();
+    }
+    assert_eq!(cdt.steiner_count(), 0);
+}
+
+#[test]
+fn rejects_bad_input() {
+    let sq = vec![p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
+    assert!(matches!(
+        Cdt::new(sq.clone(), &[0, 1], &[]),
+        Err(CdtError::BoundaryTooShort(2))
+    ));
+    assert!(matches!(
+        Cdt::new(sq.clone(), &[0, 1, 7], &[]),
+        Err(CdtError::IndexOutOfRange { index: 7, .. })
+    ));
+    let mut dup = sq.clone();
+    dup.push(p(4, 4));
+    assert!(matches!(
+        Cdt::new(dup, &[0, 1, 2, 3], &[]),
+        Err(CdtError::DuplicatePoint {
+            first: 2,
+            second: 4,
+            ..
+        })
+    ));
+    let half = vec![Point::new(rat(1, 2), rat(0, 1)), p(4, 0), p(4, 4)];
+    assert!(matches!(
+        Cdt::new(half, &[0, 1, 2], &[]),
+        Err(CdtError::UnsupportedCoordinates { index: 0, .. })
+    ));
+    assert!(matches!(
+        Cdt::new(vec![p(0, 0), p(1, 1), p(2, 2)], &[0, 1, 2], &[]),
+        Err(CdtError::Collinear)
+    ));
+    let cross = vec![p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
+    assert!(matches!(
+        Cdt::new(cross, &[0, 1, 2, 3], &[[0, 2], [1, 3]]),
+        Err(CdtError::CrossingSegments { .. })
+    ));
+}

@@ -1,0 +1,141 @@
+//! Builds the CDT of every shipped instance and checks it exactly.
+
+use std::path::PathBuf;
+
+use nonobtuse_cdt::Cdt;
+use nonobtuse_exact::{BigRational, Point, orient, polygon_area2};
+use num_traits::Zero;
+
+struct Inst {
+    name: String,
+    points: Vec<Point>,
+    boundary: Vec<usize>,
+    constraints: Vec<[usize; 2]>,
+}
+
+fn load_all() -> Vec<Inst> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/instances");
+    let mut files = Vec::new();
+    for sub in ["challenge", "examples"] {
+        let dir = root.join(sub);
+        for e in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let path = e.unwrap().path();
+            if path.to_string_lossy().ends_with(".instance.json") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+        .into_iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+            let xs = j["points_x"].as_array().unwrap();
+            let ys = j["points_y"].as_array().unwrap();
+            let points = xs
+                .iter()
+                .zip(ys)
+                .map(|(x, y)| Point::from_i64(x.as_i64().unwrap(), y.as_i64().unwrap()))
+                .collect();
+            let boundary = j["region_boundary"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_u64().unwrap() as usize)
+                .collect();
+            let constraints = j["additional_constraints"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| {
+                    let c = c.as_array().unwrap();
+                    [
+                        c[0].as_u64().unwrap() as usize,
+                        c[1].as_u64().unwrap() as usize,
+                    ]
+                })
+                .collect();
+            Inst {
+                name: path.file_name().unwrap().to_string_lossy().into_owned(),
+                points,
+                boundary,
+                constraints,
+            }
+        })
+        .collect()
+}
+
+fn tri_area2(cdt: &Cdt, t: u32) -> BigRational {
+    let [a, b, c] = cdt.triangle_points(t);
+    (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x())
+}
+
+#[test]
+fn all_instances_build_exactly() {
+    let insts = load_all();
+    assert_eq!(insts.len(), 190, "expected 190 shipped instances");
+    for inst in &insts {
+        let cdt = Cdt::new(inst.points.clone(), &inst.boundary, &inst.constraints)
+            .unwrap_or_else(|e| panic!("{}: {e}", inst.name));
+        cdt.check_invariants()
+            .unwrap_or_else(|e| panic!("{}: {e}", inst.name));
+        let mut area = BigRational::zero();
+        for t in cdt.region_triangles() {
+            area += tri_area2(&cdt, t);
+        }
+        let poly: Vec<Point> = inst
+            .boundary
+            .iter()
+            .map(|&i| inst.points[i].clone())
+            .collect();
+        assert_eq!(area, polygon_area2(&poly), "{}: region area", inst.name);
+        // Every input segment is covered by constrained edges of region triangles.
+        let cons = cdt.constrained_edges();
+        for k in 0..inst.boundary.len() {
+            let (a, b) = (
+                inst.boundary[k],
+                inst.boundary[(k + 1) % inst.boundary.len()],
+            );
+            assert_segment_covered(&cdt, &cons, a as u32, b as u32, &inst.name);
+        }
+        for &[a, b] in &inst.constraints {
+            assert_segment_covered(&cdt, &cons, a as u32, b as u32, &inst.name);
+        }
+        assert_eq!(cdt.obtuse_count(), cdt.obtuse_triangles().len());
+        // Euler on the full hull triangulation: #triangles = 2n - h - 2.
+        let n = inst.points.len();
+        let live = cdt.live_triangles();
+        let mut hull_edges = 0;
+        for &t in &live {
+            for i in 0..3 {
+                if cdt.neighbor(t, i).is_none() {
+                    hull_edges += 1;
+                }
+            }
+        }
+        assert_eq!(live.len(), 2 * n - hull_edges - 2, "{}: Euler", inst.name);
+    }
+}
+
+/// Collinear constrained edges chain from a to b.
+fn assert_segment_covered(cdt: &Cdt, cons: &[[u32; 2]], a: u32, b: u32, name: &str) {
+    let (pa, pb) = (cdt.point(a).clone(), cdt.point(b).clone());
+    let mut on: Vec<u32> = (0..cdt.max_vertex_id() as u32)
+        .filter(|&w| {
+            w == a
+                || w == b
+                || nonobtuse_exact::on_segment(cdt.point(w), &pa, &pb)
+                    == nonobtuse_exact::SegmentPosition::Interior
+        })
+        .collect();
+    on.sort_by(|&u, &w| cdt.point(u).cmp(cdt.point(w)));
+    for w in on.windows(2) {
+        let e = [w[0].min(w[1]), w[0].max(w[1])];
+        assert!(
+            cons.binary_search(&e).is_ok(),
+            "{name}: segment {a}-{b} piece {e:?} is not a constrained edge"
+        );
+        let _ = orient(&pa, &pb, cdt.point(w[0]));
+    }
+}
