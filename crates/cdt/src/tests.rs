@@ -90,16 +90,19 @@ fn cocircular_tie_prefers_no_obtuse() {
     cdt.check_invariants().unwrap();
     assert_eq!(cdt.obtuse_count(), 0);
     assert!(cdt.region_edges().contains(&[0, 2]));
-    // Same quadrilateral reached by insertion: start with A, D, C plus far corners, insert B.
-    let mut cdt = Cdt::new(
-        vec![p(-5, 0), p(-4, -3), p(5, 0), p(3, 4), p(0, 40)],
-        &[0, 1, 2, 3, 4],
-        &[],
-    )
-    .unwrap();
-    let v = cdt.insert(p(0, 5)).unwrap();
+    // Reached by insertion: D, C, B and a far point E; DCB is Delaunay, so DB is an edge.
+    // Inserting A makes DB a tie (A, D, C, B cocircular) whose flip to AC removes the
+    // obtuse triangle ADB: the rule must flip it.
+    let (a_, d_, c_, b_, e_) = (p(-5, 0), p(-4, -3), p(5, 0), p(3, 4), p(-30, 10));
+    let mut cdt = Cdt::new(vec![d_, c_, b_, e_], &[0, 1, 2, 3], &[]).unwrap();
+    assert!(cdt.region_edges().contains(&[0, 2]));
+    let obtuse_before = cdt.obtuse_count();
+    let a = cdt.insert(a_).unwrap();
     cdt.check_invariants().unwrap();
-    let _ = v;
+    let edges = cdt.region_edges();
+    assert!(edges.contains(&[1, a]), "tie flip to the diameter AC");
+    assert!(!edges.contains(&[0, 2]));
+    assert!(cdt.obtuse_count() <= obtuse_before + 1);
     // The square's two diagonals are both fine; no tie flip is needed or done.
     let cdt = square();
     assert_eq!(cdt.obtuse_count(), 0);
@@ -162,7 +165,22 @@ fn nonconvex_region_excludes_outer_triangles() {
 
 /// A random point: in the bounding box, on a random edge, on a lattice, or on a circle.
 fn random_point(rng: &mut Pcg64, cdt: &Cdt, bbox: i64) -> Point {
-    match below(rng, 5) {
+    match below(rng, 6) {
+        5 => {
+            // On a random edge at a parameter with a huge denominator, or near it.
+            let tris = cdt.region_triangles();
+            let t = tris[below(rng, tris.len() as u64) as usize];
+            let [a, b] = cdt.edge(t, below(rng, 3) as u8);
+            let m: BigInt = BigInt::from(rng.next_u64()) * BigInt::from(rng.next_u64()) + 2;
+            let k: BigInt = BigInt::from(rng.next_u64()) % (&m - 1) + 1;
+            let q = Point::lerp(cdt.point(a), cdt.point(b), &BigRational::new(k, m.clone()));
+            if below(rng, 2) == 0 {
+                q
+            } else {
+                let eps = BigRational::new(BigInt::from(1), m);
+                Point::new(q.x() + &eps, q.y() - &eps)
+            }
+        }
         0 => {
             let d = 1 + below(rng, 1000) as i64;
             let x = below(rng, (bbox * d) as u64) as i64;
