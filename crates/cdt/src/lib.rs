@@ -231,7 +231,7 @@ impl Tri {
     }
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) enum Undo {
     Tri(u32, Tri),
     TriPush,
@@ -256,7 +256,7 @@ pub struct Checkpoint {
 }
 
 /// The exact constrained Delaunay triangulation (see the crate documentation).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Cdt {
     pub(crate) points: Vec<Point>,
     /// One incident live triangle per live vertex; `NONE` for dead vertices.

@@ -57,8 +57,10 @@ fn l_shape() -> Cdt {
         p(20, 20),
         p(70, 0), // on boundary edge 1-2
         p(10, 80),
+        p(30, 30), // inside constraint 4-7
     ];
-    Cdt::new(pts, &[0, 1, 2, 3, 4, 5, 6], &[[7, 9], [4, 7]]).unwrap()
+    // Constraint 1-0 repeats a boundary edge.
+    Cdt::new(pts, &[0, 1, 2, 3, 4, 5, 6], &[[7, 9], [4, 7], [1, 0]]).unwrap()
 }
 
 #[test]
@@ -161,6 +163,31 @@ fn nonconvex_region_excludes_outer_triangles() {
     // Boundary (70,0) is an input point on a boundary edge: it split the edge.
     let cons = cdt.constrained_edges();
     assert!(cons.contains(&[1, 8]) && cons.contains(&[2, 8]) && !cons.contains(&[1, 2]));
+    // (30,30) is an input point inside constraint 4-7: it split it.
+    assert!(cons.contains(&[4, 10]) && cons.contains(&[7, 10]) && !cons.contains(&[4, 7]));
+    // Boundary edges are told apart from interior constraints.
+    for t in cdt.region_triangles() {
+        for i in 0..3u8 {
+            let [a, b] = cdt.edge(t, i);
+            let e = [a.min(b), a.max(b)];
+            let expect_boundary = [
+                [0, 1],
+                [1, 8],
+                [2, 8],
+                [2, 3],
+                [3, 4],
+                [4, 5],
+                [5, 6],
+                [0, 6],
+            ]
+            .contains(&e);
+            assert_eq!(cdt.edge_is_boundary(t, i), expect_boundary, "edge {e:?}");
+            assert_eq!(
+                cdt.is_constrained(t, i),
+                expect_boundary || [[4, 10], [7, 10], [7, 9]].contains(&e)
+            );
+        }
+    }
 }
 
 /// A random point: in the bounding box, on a random edge, on a lattice, or on a circle.
@@ -171,6 +198,12 @@ fn random_point(rng: &mut Pcg64, cdt: &Cdt, bbox: i64) -> Point {
             let tris = cdt.region_triangles();
             let t = tris[below(rng, tris.len() as u64) as usize];
             let [a, b] = cdt.edge(t, below(rng, 3) as u8);
+            if cdt.point(a).bit_size() + cdt.point(b).bit_size() > 300 {
+                return p(
+                    below(rng, bbox as u64) as i64,
+                    below(rng, bbox as u64) as i64,
+                );
+            }
             let m: BigInt = BigInt::from(rng.next_u64()) * BigInt::from(rng.next_u64()) + 2;
             let k: BigInt = BigInt::from(rng.next_u64()) % (&m - 1) + 1;
             let q = Point::lerp(cdt.point(a), cdt.point(b), &BigRational::new(k, m.clone()));
