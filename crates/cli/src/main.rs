@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod bench_cmd;
+mod input;
 mod solve_cmd;
 mod verify_cmd;
 
@@ -19,6 +20,16 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Verify solutions against their instances with exact arithmetic.
+    ///
+    /// Prints one line per solution: `UID OK steiner=K triangles=T`, `UID OBTUSE obtuse=N
+    /// steiner=K triangles=T` (valid, but with obtuse triangles) or `UID FAIL kind: reason`.
+    #[command(after_help = "Examples:\n  \
+        nonobtuse verify a.instance.json a.solution.json\n  \
+        nonobtuse verify instances/ solutions.zip\n  \
+        nonobtuse verify everything.zip\n\n\
+        Exit status: 0 if every solution is valid and non-obtuse; 1 if any solution is invalid,\n\
+        unreadable or matches no instance (or an instance file is malformed); 2 on usage errors;\n\
+        3 if all solutions are valid but some have obtuse triangles.")]
     Verify(verify_cmd::Args),
     /// Solve instances and write verified solutions.
     Solve(solve_cmd::Args),

@@ -1,0 +1,237 @@
+//! Loading instances and solutions from files, folders and zips (shared by all subcommands).
+//!
+//! A path may be
+//! - a **file**: taken as the requested kind, whatever its name;
+//! - a **folder**: searched recursively for `*.instance.json` / `*.solution.json`
+//!   (case-insensitive), skipping hidden folders (names starting with `.` or `__`);
+//! - a **zip** (`*.zip`): its entries are filtered the same way, like the official zip reader
+//!   (subfolders allowed, hidden folders skipped, absolute paths and `..` refused).
+//!
+//! Nothing here panics on bad input: every unreadable or malformed file becomes an `Err`
+//! entry whose message names the problem, next to the file's source name.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use nonobtuse_model::{Instance, Solution, parse_instance, parse_solution};
+
+/// Largest file (or zip entry) read, as in the official zip reader (250 MB).
+const MAX_FILE_BYTES: u64 = 250 * 1024 * 1024;
+
+/// Which files to pick from folders and zips.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// `*.instance.json`
+    Instance,
+    /// `*.solution.json`
+    Solution,
+}
+
+impl Kind {
+    fn suffix(self) -> &'static str {
+        match self {
+            Kind::Instance => ".instance.json",
+            Kind::Solution => ".solution.json",
+        }
+    }
+
+    /// The name ends in this kind's suffix (case-insensitive).
+    pub(crate) fn matches(self, name: &str) -> bool {
+        name.to_ascii_lowercase().ends_with(self.suffix())
+    }
+}
+
+/// The text of one file, or why it could not be read. `source` names it for messages:
+/// a path, or `archive.zip:entry/path` for zip entries.
+pub(crate) struct TextFile {
+    pub source: String,
+    pub text: Result<String, String>,
+}
+
+/// One loaded item with its source name.
+pub(crate) type Loaded<T> = (String, Result<T, String>);
+
+/// Loads every instance found under `paths` (see the module docs), in a stable order:
+/// paths in the given order, files within a folder or zip sorted by name.
+pub(crate) fn load_instances(paths: &[PathBuf]) -> Vec<Loaded<Instance>> {
+    load(paths, Kind::Instance, |t| {
+        parse_instance(t).map_err(|e| e.to_string())
+    })
+}
+
+/// Loads every solution found under `paths`; see [`load_instances`].
+pub(crate) fn load_solutions(paths: &[PathBuf]) -> Vec<Loaded<Solution>> {
+    load(paths, Kind::Solution, |t| {
+        parse_solution(t).map_err(|e| e.to_string())
+    })
+}
+
+fn load<T>(
+    paths: &[PathBuf],
+    kind: Kind,
+    parse: impl Fn(&str) -> Result<T, String>,
+) -> Vec<Loaded<T>> {
+    let mut out = Vec::new();
+    for path in paths {
+        for file in gather(path, kind) {
+            let item = file.text.and_then(|t| parse(&t));
+            out.push((file.source, item));
+        }
+    }
+    out
+}
+
+/// The files of `kind` at `path` with their text (see the module docs for how paths are read).
+/// A path that does not exist or cannot be read yields one `Err` entry.
+pub(crate) fn gather(path: &Path, kind: Kind) -> Vec<TextFile> {
+    let source = path.display().to_string();
+    if path.is_dir() {
+        let mut files = Vec::new();
+        walk(path, kind, &mut files);
+        files.sort();
+        return files
+            .into_iter()
+            .map(|p| TextFile {
+                source: p.display().to_string(),
+                text: read_file(&p),
+            })
+            .collect();
+    }
+    if !path.exists() {
+        return vec![TextFile {
+            source,
+            text: Err("no such file or folder".to_string()),
+        }];
+    }
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("zip"))
+    {
+        return read_zip(path, kind);
+    }
+    vec![TextFile {
+        source,
+        text: read_file(path),
+    }]
+}
+
+/// Hidden folders (`.git`, `__MACOSX`, …) are skipped, as by the official zip reader.
+fn is_hidden(name: &str) -> bool {
+    name.starts_with('.') || name.starts_with("__")
+}
+
+fn walk(dir: &Path, kind: Kind, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let p = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if p.is_dir() {
+            if !is_hidden(&name) {
+                walk(&p, kind, out);
+            }
+        } else if kind.matches(&name) {
+            out.push(p);
+        }
+    }
+}
+
+fn read_file(path: &Path) -> Result<String, String> {
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(format!(
+            "file is {} bytes, more than the {MAX_FILE_BYTES} accepted",
+            meta.len()
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))
+}
+
+fn read_zip(path: &Path, kind: Kind) -> Vec<TextFile> {
+    let zip_name = path.display().to_string();
+    let fail = |msg: String| {
+        vec![TextFile {
+            source: zip_name.clone(),
+            text: Err(msg),
+        }]
+    };
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) => return fail(e.to_string()),
+    };
+    let mut archive = match zip::ZipArchive::new(file) {
+        Ok(a) => a,
+        Err(e) => return fail(format!("not a readable zip: {e}")),
+    };
+    let mut out = Vec::new();
+    for i in 0..archive.len() {
+        let mut entry = match archive.by_index(i) {
+            Ok(e) => e,
+            Err(e) => {
+                out.push(TextFile {
+                    source: format!("{zip_name}:#{i}"),
+                    text: Err(e.to_string()),
+                });
+                continue;
+            }
+        };
+        let name = entry.name().to_string();
+        if entry.is_dir() || !kind.matches(&name) {
+            continue;
+        }
+        let folders: Vec<&str> = name.split('/').collect();
+        if folders[..folders.len() - 1].iter().any(|f| is_hidden(f)) {
+            continue;
+        }
+        let source = format!("{zip_name}:{name}");
+        if entry.enclosed_name().is_none() {
+            out.push(TextFile {
+                source,
+                text: Err("unsafe path in zip (absolute or with ..)".to_string()),
+            });
+            continue;
+        }
+        if entry.size() > MAX_FILE_BYTES {
+            out.push(TextFile {
+                source,
+                text: Err(format!(
+                    "entry is {} bytes, more than the {MAX_FILE_BYTES} accepted",
+                    entry.size()
+                )),
+            });
+            continue;
+        }
+        let mut bytes = Vec::new();
+        let text = match (&mut entry)
+            .take(MAX_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+        {
+            Ok(_) => String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}")),
+            Err(e) => Err(format!("cannot read zip entry: {e}")),
+        };
+        out.push(TextFile { source, text });
+    }
+    out.sort_by(|a, b| a.source.cmp(&b.source));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suffixes_are_case_insensitive() {
+        assert!(Kind::Solution.matches("dir/X.Solution.JSON"));
+        assert!(!Kind::Solution.matches("x.instance.json"));
+        assert!(is_hidden("__MACOSX") && is_hidden(".git") && !is_hidden("sub"));
+    }
+
+    #[test]
+    fn missing_path_is_an_error_entry() {
+        let got = load_instances(&[PathBuf::from("/definitely/not/here.instance.json")]);
+        assert_eq!(got.len(), 1);
+        assert!(got[0].1.as_ref().unwrap_err().contains("no such file"));
+    }
+}
