@@ -93,16 +93,6 @@ pub enum Location {
 /// Failure to build the initial triangulation.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum CdtError {
-    /// The initial build needs integers exactly representable in f64.
-    #[error(
-        "point {index} {point}: the initial triangulation needs integer coordinates below 2^53 in magnitude"
-    )]
-    UnsupportedCoordinates {
-        /// Input index.
-        index: usize,
-        /// The point, printed exactly.
-        point: String,
-    },
     /// Two input points coincide.
     #[error("points {first} and {second} coincide at {point}")]
     DuplicatePoint {

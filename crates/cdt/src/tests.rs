@@ -46,6 +46,12 @@ fn square() -> Cdt {
 
 /// An L-shaped region with a constraint, a collinear boundary vertex and an interior point.
 fn l_shape() -> Cdt {
+    l_shape_with(Cdt::new)
+}
+
+type Builder = fn(Vec<Point>, &[usize], &[[usize; 2]]) -> Result<Cdt, CdtError>;
+
+fn l_shape_with(build: Builder) -> Cdt {
     let pts = vec![
         p(0, 0),
         p(50, 0),
@@ -60,7 +66,7 @@ fn l_shape() -> Cdt {
         p(30, 30), // inside constraint 4-7
     ];
     // Constraint 1-0 repeats a boundary edge.
-    Cdt::new(pts, &[0, 1, 2, 3, 4, 5, 6], &[[7, 9], [4, 7], [1, 0]]).unwrap()
+    build(pts, &[0, 1, 2, 3, 4, 5, 6], &[[7, 9], [4, 7], [1, 0]]).unwrap()
 }
 
 #[test]
@@ -356,6 +362,13 @@ fn random_l_shape() {
 }
 
 #[test]
+fn random_l_shape_exact_build() {
+    for seed in 40..43 {
+        random_session(l_shape_with(Cdt::new_exact), seed, 200, 100);
+    }
+}
+
+#[test]
 fn random_sliver() {
     // A thin sliver polygon with collinear boundary vertices.
     let pts = vec![p(0, 0), p(50, 1), p(100, 2), p(100, 3), p(0, 1)];
@@ -443,11 +456,30 @@ fn rejects_bad_input() {
             ..
         })
     ));
+    // Non-integer input takes the exact builder.
     let half = vec![Point::new(rat(1, 2), rat(0, 1)), p(4, 0), p(4, 4)];
-    assert!(matches!(
-        Cdt::new(half, &[0, 1, 2], &[]),
-        Err(CdtError::UnsupportedCoordinates { index: 0, .. })
-    ));
+    let cdt = Cdt::new(half, &[0, 1, 2], &[]).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.region_triangles().len(), 1);
+    for build in [Cdt::new, Cdt::new_exact] {
+        assert!(matches!(
+            build(vec![p(0, 0), p(1, 1), p(2, 2)], &[0, 1, 2], &[]),
+            Err(CdtError::Collinear)
+        ));
+        assert!(matches!(
+            build(sq.clone(), &[0, 1, 2, 3], &[[0, 2], [1, 3]]),
+            Err(CdtError::CrossingSegments { .. })
+        ));
+        // A constraint through an input point's interior? No: through a point *not* split
+        // (overlapping constraints) is fine; a constraint crossing the boundary is not.
+        let mut pts = sq.clone();
+        pts.push(p(2, 2));
+        pts.push(p(6, 2));
+        assert!(matches!(
+            build(pts, &[0, 1, 2, 3], &[[4, 5]]),
+            Err(CdtError::CrossingSegments { .. })
+        ));
+    }
     assert!(matches!(
         Cdt::new(vec![p(0, 0), p(1, 1), p(2, 2)], &[0, 1, 2], &[]),
         Err(CdtError::Collinear)

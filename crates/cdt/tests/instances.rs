@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use nonobtuse_cdt::Cdt;
-use nonobtuse_exact::{BigRational, Point, orient, polygon_area2};
+use nonobtuse_exact::{BigRational, Point, polygon_area2};
 use num_traits::Zero;
 
 struct Inst {
@@ -115,7 +115,60 @@ fn all_instances_build_exactly() {
             }
         }
         assert_eq!(live.len(), 2 * n - hull_edges - 2, "{}: Euler", inst.name);
+        // The exact builder (no spade) gives the same triangulation up to cocircular ties.
+        let exact = Cdt::new_exact(inst.points.clone(), &inst.boundary, &inst.constraints)
+            .unwrap_or_else(|e| panic!("{} (exact build): {e}", inst.name));
+        exact
+            .check_invariants()
+            .unwrap_or_else(|e| panic!("{} (exact build): {e}", inst.name));
+        assert_eq!(
+            exact.region_triangles().len(),
+            cdt.region_triangles().len(),
+            "{}",
+            inst.name
+        );
+        assert_eq!(exact.constrained_edges(), cons, "{}", inst.name);
+        let (ea, eb) = (edges_of(&cdt), edges_of(&exact));
+        assert_eq!(ea.len(), eb.len(), "{}", inst.name);
+        for e in eb.difference(&ea) {
+            assert!(
+                is_tie(&exact, *e),
+                "{}: exact build edge {e:?} is not a tie",
+                inst.name
+            );
+        }
     }
+}
+
+fn edges_of(cdt: &Cdt) -> std::collections::BTreeSet<[u32; 2]> {
+    let mut out = std::collections::BTreeSet::new();
+    for t in cdt.live_triangles() {
+        for i in 0..3 {
+            let [a, b] = cdt.edge(t, i);
+            out.insert([a.min(b), a.max(b)]);
+        }
+    }
+    out
+}
+
+/// The edge is interior, not constrained, and its two triangles are cocircular.
+fn is_tie(cdt: &Cdt, e: [u32; 2]) -> bool {
+    for t in cdt.live_triangles() {
+        for i in 0..3u8 {
+            let [a, b] = cdt.edge(t, i);
+            if [a.min(b), a.max(b)] == e {
+                let (Some(u), Some(j)) = (cdt.neighbor(t, i), cdt.mirror_edge(t, i)) else {
+                    return false;
+                };
+                let d = cdt.triangle(u)[j as usize];
+                let [p, q, r] = cdt.triangle_points(t);
+                return !cdt.is_constrained(t, i)
+                    && nonobtuse_exact::incircle(p, q, r, cdt.point(d))
+                        == nonobtuse_exact::CircleSide::On;
+            }
+        }
+    }
+    false
 }
 
 /// Collinear constrained edges chain from a to b.
@@ -136,6 +189,5 @@ fn assert_segment_covered(cdt: &Cdt, cons: &[[u32; 2]], a: u32, b: u32, name: &s
             cons.binary_search(&e).is_ok(),
             "{name}: segment {a}-{b} piece {e:?} is not a constrained edge"
         );
-        let _ = orient(&pa, &pb, cdt.point(w[0]));
     }
 }

@@ -119,3 +119,52 @@ fn incremental_insertion_matches_spade() {
         }
     }
 }
+
+#[test]
+fn exact_builder_matches_spade_on_scaled_inputs() {
+    use nonobtuse_exact::{BigInt, BigRational};
+    for seed in 100..110u64 {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let mut pts: Vec<(i64, i64)> = vec![(0, 0), (1000, 0), (1000, 1000), (0, 1000)];
+        let mut seen: BTreeSet<(i64, i64)> = pts.iter().copied().collect();
+        let step = if seed % 2 == 0 { 1 } else { 50 };
+        for _ in 0..60 {
+            let x = (1 + (rng.next_u64() % 998) as i64) / step * step;
+            let y = (1 + (rng.next_u64() % 998) as i64) / step * step;
+            if x > 0 && y > 0 && seen.insert((x, y)) {
+                pts.push((x, y));
+            }
+        }
+        let reference = spade_edges(&pts);
+        // A similarity preserves (co)circularity: huge integers (past 2^53) and rationals.
+        let big = BigInt::from(1u64 << 62) * BigInt::from(12_345_679u64);
+        let shift = BigInt::from(3u64).pow(50);
+        let huge: Vec<Point> = pts
+            .iter()
+            .map(|&(x, y)| {
+                Point::from_ints(
+                    BigInt::from(x) * &big + &shift,
+                    BigInt::from(y) * &big - &shift,
+                )
+            })
+            .collect();
+        let tiny: Vec<Point> = pts
+            .iter()
+            .map(|&(x, y)| {
+                Point::new(
+                    BigRational::new(BigInt::from(x), BigInt::from(7)),
+                    BigRational::new(BigInt::from(y) - 5, BigInt::from(7)),
+                )
+            })
+            .collect();
+        for (name, points) in [("huge", huge), ("rational", tiny)] {
+            let cdt = Cdt::new(points, &[0, 1, 2, 3], &[]).unwrap();
+            cdt.check_invariants().unwrap();
+            let ours = edges_of(&cdt);
+            assert_eq!(ours.len(), reference.len(), "seed {seed} {name}");
+            for e in ours.difference(&reference) {
+                assert!(is_tie(&cdt, *e), "seed {seed} {name}: edge {e:?}");
+            }
+        }
+    }
+}
