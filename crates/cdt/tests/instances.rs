@@ -191,3 +191,120 @@ fn assert_segment_covered(cdt: &Cdt, cons: &[[u32; 2]], a: u32, b: u32, name: &s
         );
     }
 }
+
+/// Public-API view of the state: live triangles with their vertices, flags and cache.
+fn public_state(cdt: &Cdt) -> Vec<(u32, [u32; 3], bool, Option<u8>, [bool; 3])> {
+    cdt.live_triangles()
+        .into_iter()
+        .map(|t| {
+            (
+                t,
+                cdt.triangle(t),
+                cdt.in_region(t),
+                cdt.obtuse_corner(t),
+                [0u8, 1, 2].map(|i| cdt.is_constrained(t, i)),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn random_edits_on_instances() {
+    use rand_core::{RngCore, SeedableRng};
+    let insts = load_all();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(2025);
+    for inst in insts.iter().step_by(10) {
+        let mut cdt = Cdt::new(inst.points.clone(), &inst.boundary, &inst.constraints).unwrap();
+        let area0: BigRational = cdt
+            .region_triangles()
+            .iter()
+            .map(|&t| tri_area2(&cdt, t))
+            .sum();
+        for step in 0..250 {
+            let tris = cdt.region_triangles();
+            let t = tris[(rng.next_u64() % tris.len() as u64) as usize];
+            let [a, b, c] = cdt.triangle_points(t);
+            let r = |n: u64, d: u64| BigRational::new((n as i64).into(), (d as i64).into());
+            let q = match rng.next_u64() % 3 {
+                // the midpoint of an edge (constrained edges get split)
+                0 => Point::midpoint(a, b),
+                // the foot of the altitude from the obtuse corner, if any
+                1 => match cdt.obtuse_corner(t) {
+                    Some(k) => {
+                        let v = cdt.triangle(t);
+                        let (p, u, w) = (
+                            cdt.point(v[k as usize]),
+                            cdt.point(v[(k as usize + 1) % 3]),
+                            cdt.point(v[(k as usize + 2) % 3]),
+                        );
+                        Point::foot(p, u, w).unwrap()
+                    }
+                    None => Point::midpoint(b, c),
+                },
+                // a rational interior point
+                _ => {
+                    let (i, j) = (1 + rng.next_u64() % 5, 1 + rng.next_u64() % 5);
+                    let ab = Point::lerp(a, b, &r(i, 7));
+                    Point::lerp(&ab, c, &r(j, 11))
+                }
+            };
+            if q.bit_size() > 400 {
+                continue;
+            }
+            let before = public_state(&cdt);
+            let obtuse_before = cdt.obtuse_count();
+            let cp = cdt.checkpoint();
+            let res = cdt.insert(q);
+            if rng.next_u64() % 3 == 0 {
+                cdt.rollback(cp);
+                assert_eq!(public_state(&cdt), before, "{} step {step}", inst.name);
+                assert_eq!(cdt.obtuse_count(), obtuse_before);
+            } else {
+                cdt.commit(cp);
+                assert!(
+                    matches!(res, Ok(_) | Err(nonobtuse_cdt::InsertError::Duplicate(_))),
+                    "{} step {step}: {res:?}",
+                    inst.name
+                );
+            }
+            if rng.next_u64() % 4 == 0 {
+                let s = cdt.steiner_vertices();
+                if !s.is_empty() {
+                    let v = s[(rng.next_u64() % s.len() as u64) as usize];
+                    cdt.remove(v)
+                        .unwrap_or_else(|e| panic!("{} step {step}: {e}", inst.name));
+                }
+            }
+            if step % 25 == 0 {
+                cdt.check_invariants()
+                    .unwrap_or_else(|e| panic!("{} step {step}: {e}", inst.name));
+            }
+        }
+        cdt.check_invariants()
+            .unwrap_or_else(|e| panic!("{}: {e}", inst.name));
+        let area: BigRational = cdt
+            .region_triangles()
+            .iter()
+            .map(|&t| tri_area2(&cdt, t))
+            .sum();
+        assert_eq!(area, area0, "{}: region area is preserved", inst.name);
+        // Removing every Steiner point gives back a triangulation of the input.
+        for v in cdt.steiner_vertices() {
+            cdt.remove(v).unwrap();
+        }
+        cdt.check_invariants().unwrap();
+        let fresh = Cdt::new(inst.points.clone(), &inst.boundary, &inst.constraints).unwrap();
+        assert_eq!(
+            cdt.region_edges().len(),
+            fresh.region_edges().len(),
+            "{}",
+            inst.name
+        );
+        assert_eq!(
+            cdt.constrained_edges(),
+            fresh.constrained_edges(),
+            "{}",
+            inst.name
+        );
+    }
+}
