@@ -193,7 +193,9 @@ fn assert_segment_covered(cdt: &Cdt, cons: &[[u32; 2]], a: u32, b: u32, name: &s
 }
 
 /// Public-API view of the state: live triangles with their vertices, flags and cache.
-fn public_state(cdt: &Cdt) -> Vec<(u32, [u32; 3], bool, Option<u8>, [bool; 3])> {
+type TriView = (u32, [u32; 3], bool, Option<u8>, [bool; 3]);
+
+fn public_state(cdt: &Cdt) -> Vec<TriView> {
     cdt.live_triangles()
         .into_iter()
         .map(|t| {
