@@ -143,6 +143,7 @@ fn empty_cdt(points: Vec<Point>) -> Cdt {
         obtuse: 0,
         steiner: 0,
         hint: 0,
+        zobrist: 0,
         journal: Vec::new(),
         depth: 0,
         stack: Vec::new(),

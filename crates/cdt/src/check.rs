@@ -113,6 +113,12 @@ impl Cdt {
                 return Err(format!("vertex {v} is in no triangle"));
             }
         }
+        let zobrist = (self.num_input..self.vtri.len())
+            .filter(|&v| self.vtri[v] != NONE)
+            .fold(0u64, |h, v| h ^ crate::point_hash(&self.points[v]));
+        if zobrist != self.zobrist {
+            return Err("Steiner hash differs from the live Steiner set".to_string());
+        }
         if steiner != self.steiner {
             return Err(format!(
                 "Steiner count {} but {} live Steiner vertices",

@@ -173,6 +173,21 @@ pub enum RemoveError {
     },
 }
 
+/// A deterministic 64-bit hash of an exact point (the same for equal points in every run).
+pub fn point_hash(p: &Point) -> u64 {
+    use std::hash::{Hash, Hasher};
+    // SipHash with fixed zero keys: deterministic, unlike a RandomState hasher.
+    #[allow(deprecated)]
+    let mut h = std::hash::SipHasher::new();
+    p.hash(&mut h);
+    let x = h.finish();
+    // Final avalanche (splitmix64) so that XOR combinations stay well mixed.
+    let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Tri {
     pub(crate) v: [u32; 3],
@@ -243,6 +258,7 @@ pub struct Checkpoint {
     obtuse: usize,
     steiner: usize,
     hint: u32,
+    zobrist: u64,
 }
 
 /// The exact constrained Delaunay triangulation (see the crate documentation).
@@ -258,6 +274,8 @@ pub struct Cdt {
     pub(crate) obtuse: usize,
     pub(crate) steiner: usize,
     pub(crate) hint: u32,
+    /// XOR of [`point_hash`] over live Steiner vertices.
+    pub(crate) zobrist: u64,
     pub(crate) journal: Vec<Undo>,
     pub(crate) depth: usize,
     pub(crate) stack: Vec<(u32, u8)>,
@@ -399,6 +417,22 @@ impl Cdt {
     /// Number of region triangles with an obtuse corner.
     pub fn obtuse_count(&self) -> usize {
         self.obtuse
+    }
+
+    /// Region triangles with an obtuse corner, ascending, without allocating.
+    pub fn obtuse_iter(&self) -> impl Iterator<Item = TriId> + '_ {
+        self.tris
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.counts())
+            .map(|(t, _)| t as TriId)
+    }
+
+    /// An order-independent hash of the set of live Steiner points (XOR of [`point_hash`]),
+    /// maintained incrementally and restored by rollback: equal Steiner sets give equal
+    /// hashes. For transposition tables.
+    pub fn steiner_hash(&self) -> u64 {
+        self.zobrist
     }
 
     /// Region triangles with an obtuse corner, ascending.
@@ -572,6 +606,7 @@ impl Cdt {
             obtuse: self.obtuse,
             steiner: self.steiner,
             hint: self.hint,
+            zobrist: self.zobrist,
         }
     }
 
@@ -607,6 +642,7 @@ impl Cdt {
         self.obtuse = c.obtuse;
         self.steiner = c.steiner;
         self.hint = c.hint;
+        self.zobrist = c.zobrist;
         self.depth -= 1;
     }
 

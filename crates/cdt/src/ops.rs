@@ -171,6 +171,10 @@ impl Cdt {
     }
 
     fn insert_at(&mut self, p: Point, loc: Location) -> Result<VertexId, InsertError> {
+        let hash = match loc {
+            Location::Triangle(_) | Location::Edge { .. } => crate::point_hash(&p),
+            _ => 0,
+        };
         let v = match loc {
             Location::Outside => return Err(InsertError::Outside),
             Location::Vertex(v) => return Err(InsertError::Duplicate(v)),
@@ -178,6 +182,7 @@ impl Cdt {
             Location::Edge { tri, edge } => self.split_edge(p, tri, edge as usize),
         };
         self.steiner += 1;
+        self.zobrist ^= hash;
         let mut stack = std::mem::take(&mut self.stack);
         self.legalize(&mut stack, true);
         self.stack = stack;
@@ -511,6 +516,7 @@ impl Cdt {
             }
         }
         self.steiner -= 1;
+        self.zobrist ^= crate::point_hash(&self.points[v as usize]);
         self.hint = ids[0];
         let mut stack = std::mem::take(&mut self.stack);
         stack.clear();

@@ -436,6 +436,44 @@ fn large_coordinates() {
 }
 
 #[test]
+fn steiner_hash_is_a_set_hash() {
+    let pts = [p(1, 1), p(2, 3), p(3, 1)];
+    let mut a = square();
+    let mut b = square();
+    assert_eq!(a.steiner_hash(), 0);
+    for q in &pts {
+        a.insert(q.clone()).unwrap();
+    }
+    for q in pts.iter().rev() {
+        b.insert(q.clone()).unwrap();
+    }
+    assert_eq!(a.steiner_hash(), b.steiner_hash());
+    assert_ne!(a.steiner_hash(), 0);
+    let h = a.steiner_hash();
+    let c = a.checkpoint();
+    let v = a.insert(Point::new(rat(1, 3), rat(1, 2))).unwrap();
+    assert_ne!(a.steiner_hash(), h);
+    a.remove(v).unwrap();
+    assert_eq!(a.steiner_hash(), h);
+    a.insert(p(1, 2)).unwrap();
+    a.rollback(c);
+    assert_eq!(a.steiner_hash(), h);
+    // Removing one point of each gives equal hashes again.
+    let va = (a.num_input() as u32..a.max_vertex_id() as u32)
+        .find(|&v| a.is_vertex(v) && a.point(v) == &pts[1])
+        .unwrap();
+    let vb = (b.num_input() as u32..b.max_vertex_id() as u32)
+        .find(|&v| b.is_vertex(v) && b.point(v) == &pts[1])
+        .unwrap();
+    a.remove(va).unwrap();
+    b.remove(vb).unwrap();
+    assert_eq!(a.steiner_hash(), b.steiner_hash());
+    a.check_invariants().unwrap();
+    b.check_invariants().unwrap();
+    assert_eq!(a.obtuse_iter().collect::<Vec<_>>(), a.obtuse_triangles());
+}
+
+#[test]
 fn rejects_bad_input() {
     let sq = vec![p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
     assert!(matches!(
