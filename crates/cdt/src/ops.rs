@@ -32,11 +32,11 @@ impl Cdt {
         };
         match self.walk(p, start) {
             Walk::Hull => Location::Outside,
-            Walk::Tri { t, collinear } => self.classify(p, t, collinear),
+            Walk::Tri { t, collinear } => self.classify(t, collinear),
         }
     }
 
-    fn classify(&self, _p: &Point, t: u32, collinear: u8) -> Location {
+    fn classify(&self, t: u32, collinear: u8) -> Location {
         let tri = &self.tris[t as usize];
         match collinear.count_ones() {
             0 => {
@@ -71,15 +71,40 @@ impl Cdt {
             _ => {
                 let k = (0..3).find(|&k| collinear & (1 << k) == 0).unwrap_or(0);
                 let v = tri.v[k];
-                let mut star = Vec::new();
-                self.star_into(v, &mut star);
-                if star.iter().any(|&s| self.tris[s as usize].region()) {
+                if self.vertex_in_closed_region(v) {
                     Location::Vertex(v)
                 } else {
                     Location::Outside
                 }
             }
         }
+    }
+
+    /// Some triangle around `v` is in the region.
+    fn vertex_in_closed_region(&self, v: u32) -> bool {
+        let start = self.vtri[v as usize];
+        // Rotate counter-clockwise; on reaching the hull, rotate clockwise from the start.
+        for dir in [true, false] {
+            let mut t = start;
+            for _ in 0..=self.tris.len() {
+                let tri = &self.tris[t as usize];
+                if tri.region() {
+                    return true;
+                }
+                let k = tri
+                    .index_of(v)
+                    .expect("vertex map points to an incident triangle");
+                let next = if dir { tri.n[nx(k)] } else { tri.n[pv(k)] };
+                if next == NONE {
+                    break;
+                }
+                if next == start {
+                    return false;
+                }
+                t = next;
+            }
+        }
+        false
     }
 
     fn walk(&self, p: &Point, start: u32) -> Walk {

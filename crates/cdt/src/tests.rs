@@ -436,6 +436,17 @@ fn large_coordinates() {
 }
 
 #[test]
+fn vertex_outside_region_is_outside() {
+    // An input point outside the (non-convex) boundary is a vertex of outside triangles only.
+    let pts = vec![p(0, 0), p(10, 0), p(10, 10), p(5, 2), p(0, 10), p(5, 8)];
+    let cdt = Cdt::new(pts, &[0, 1, 2, 3, 4], &[]).unwrap();
+    cdt.check_invariants().unwrap();
+    assert_eq!(cdt.locate(&p(5, 8)), Location::Outside);
+    assert_eq!(cdt.locate(&p(5, 2)), Location::Vertex(3));
+    assert!(matches!(cdt.locate(&p(5, 1)), Location::Triangle(_)));
+}
+
+#[test]
 fn steiner_hash_is_a_set_hash() {
     let pts = [p(1, 1), p(2, 3), p(3, 1)];
     let mut a = square();
