@@ -22,8 +22,8 @@ fn grid(k: usize) -> (Instance, Solution) {
     let mut steiner = Vec::new();
     for j in 0..k {
         for i in 0..k {
-            if !index.contains_key(&(i, j)) {
-                index.insert((i, j), 4 + steiner.len());
+            if let std::collections::btree_map::Entry::Vacant(slot) = index.entry((i, j)) {
+                slot.insert(4 + steiner.len());
                 steiner.push(Point::new(coord(i), coord(j)));
             }
         }

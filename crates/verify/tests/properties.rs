@@ -15,6 +15,9 @@ fn fixture(rel: &str) -> String {
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
+/// A cell's two diagonals: (used, unused).
+type Diagonals = ([usize; 2], [usize; 2]);
+
 /// A rectangle `[0, w] × [0, h]` cut into a `cols × rows` grid with spacing `w/cols`, `h/rows`
 /// (rational), each cell split by a diagonal chosen by `flips`. Returns the instance, the
 /// solution, and for each cell its two diagonals (as point-index pairs: used, unused).
@@ -24,7 +27,7 @@ fn grid(
     w: i64,
     h: i64,
     flips: &[bool],
-) -> (Instance, Solution, Vec<([usize; 2], [usize; 2])>) {
+) -> (Instance, Solution, Vec<Diagonals>) {
     let x = |i: usize| BigRational::new((w * i as i64).into(), (cols as i64).into());
     let y = |j: usize| BigRational::new((h * j as i64).into(), (rows as i64).into());
     let corners = [(0, 0), (cols, 0), (cols, rows), (0, rows)];
@@ -35,8 +38,8 @@ fn grid(
     let mut steiner = Vec::new();
     for j in 0..=rows {
         for i in 0..=cols {
-            if !index.contains_key(&(i, j)) {
-                index.insert((i, j), 4 + steiner.len());
+            if let std::collections::btree_map::Entry::Vacant(slot) = index.entry((i, j)) {
+                slot.insert(4 + steiner.len());
                 steiner.push(Point::new(x(i), y(j)));
             }
         }
