@@ -191,6 +191,15 @@ pub enum InstanceError {
         /// The crossing point.
         at: Point,
     },
+    /// An input point lies outside the region, so no triangulation of the region has it as a
+    /// vertex.
+    #[error("point {index} at {point} lies outside the region")]
+    PointOutsideRegion {
+        /// The point index.
+        index: usize,
+        /// Its coordinates.
+        point: Point,
+    },
     /// Part of a constraint lies outside the region.
     #[error(
         "constraint {constraint} ({}, {}) leaves the region: {at} is outside",

@@ -12,7 +12,8 @@ use crate::geom::{Aabb, PolygonLocator, overlapping_pairs, overlapping_pairs_bet
 
 /// Checks an instance: indices in range, ≥ 3 distinct boundary vertices, no duplicate points,
 /// a simple counter-clockwise boundary, and constraints that are proper segments, pairwise
-/// non-crossing and non-overlapping, not crossing the boundary and inside the region.
+/// non-crossing and non-overlapping, not crossing the boundary and inside the region, and
+/// every input point in the closed region.
 ///
 /// Returns every problem found. Pairs of segments are pre-filtered with float bounding boxes
 /// (see [`crate::geom`]) and decided exactly, so large instances stay fast.
@@ -294,6 +295,14 @@ fn check_constraints_in_region(
         }
     }
     let locator = PolygonLocator::new(inst.boundary.iter().map(|&i| pts[i].clone()).collect());
+    for (index, point) in pts.iter().enumerate() {
+        if locator.locate(point) == PolygonPosition::Outside {
+            errors.push(InstanceError::PointOutsideRegion {
+                index,
+                point: point.clone(),
+            });
+        }
+    }
     for (i, cut) in cuts.iter_mut().enumerate() {
         if crossed[i] {
             continue;
@@ -386,10 +395,15 @@ mod tests {
         );
         let e = validate_instance(&inst(&c, &[0, 1, 2, 3], &[[2, 8]])).unwrap_err();
         assert!(
-            matches!(
-                e[..],
-                [InstanceError::ConstraintOutsideRegion { constraint: 0, .. }]
-            ),
+            e.iter().any(|x| matches!(
+                x,
+                InstanceError::ConstraintOutsideRegion { constraint: 0, .. }
+            )),
+            "{e:?}"
+        );
+        assert!(
+            e.iter()
+                .any(|x| matches!(x, InstanceError::PointOutsideRegion { index: 8, .. })),
             "{e:?}"
         );
     }
@@ -410,6 +424,17 @@ mod tests {
         ];
         let e = validate_instance(&inst(&c, &[0, 1, 2, 3, 4, 5], &[[6, 7]])).unwrap_err();
         assert!(!e.is_empty());
+    }
+
+    #[test]
+    fn point_outside_region() {
+        let mut c = SQ.to_vec();
+        c.push((11, 5));
+        let e = validate_instance(&inst(&c, &[0, 1, 2, 3], &[])).unwrap_err();
+        assert!(
+            matches!(e[..], [InstanceError::PointOutsideRegion { index: 4, .. }]),
+            "{e:?}"
+        );
     }
 
     #[test]
