@@ -1,11 +1,394 @@
-//! The `bench` subcommand (work in progress).
+//! The `bench` subcommand: solve a set of instances in parallel and compare with the best
+//! known Steiner counts (CG:SHOP score included).
 
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nonobtuse_model::Instance;
+
+use crate::input::load_instances;
+use crate::solve_cmd::solve_one;
 
 /// Arguments of `nonobtuse bench`.
 #[derive(clap::Args)]
-pub struct Args {}
+#[command(after_help = "Examples:\n  \
+    nonobtuse bench ../shared/instances/challenge --time 5 --jobs 2\n  \
+    nonobtuse bench --set bench/quick-set.txt\n\n\
+    Columns: type (family prefix of the uid, for grouping only), n, Steiner points, best known,\n\
+    ratio ours/best, time to the first non-obtuse state, total time, verification status,\n\
+    CG:SHOP score (0.5 + 0.5 best/ours if non-obtuse, 0.5 * 0.97^obtuse otherwise).")]
+pub struct Args {
+    /// Instances: files, folders or zips.
+    inputs: Vec<PathBuf>,
+    /// A set file: one instance uid (or path) per line, `#` starts a comment. Uids are looked
+    /// up in --dir.
+    #[arg(long)]
+    set: Option<PathBuf>,
+    /// Folder holding `<uid>.instance.json` for --set. Default: ../shared/instances/challenge
+    /// next to the repository.
+    #[arg(long)]
+    dir: Option<PathBuf>,
+    /// Best-known counts (CSV with instance_uid and best_known_steiner columns). Default:
+    /// ../shared/reference/best_known.csv relative to the repository root.
+    #[arg(long)]
+    best: Option<PathBuf>,
+    /// Time budget per instance in seconds.
+    #[arg(long, default_value_t = 10.0)]
+    time: f64,
+    /// Instances solved in parallel (one thread each).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Seed of the solver's random number generator.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
 
-pub fn run(_args: Args) -> Result<ExitCode, String> {
-    Err("`bench` is not available yet".to_string())
+/// The repository root as built (`crates/cli/../..`), used to find the shared data by
+/// default; paths are also tried relative to the current folder first.
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn default_path(rel: &str) -> PathBuf {
+    let here = PathBuf::from(rel);
+    if here.exists() {
+        here
+    } else {
+        repo_root().join(rel)
+    }
+}
+
+/// Instance family from `<family>_<n>_<hex>` (also inside longer uids such as
+/// `cgshop2025_examples_<family>_<n>_<hex>`); used only to group table rows.
+fn family(uid: &str) -> String {
+    let parts: Vec<&str> = uid.split('_').collect();
+    if parts.len() >= 3 && parts[parts.len() - 2].chars().all(|c| c.is_ascii_digit()) {
+        parts[parts.len() - 3].to_string()
+    } else {
+        "other".to_string()
+    }
+}
+
+fn read_best(path: &Path) -> Result<BTreeMap<String, usize>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read best-known file {}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| format!("{}: empty file", path.display()))?
+        .split(',')
+        .map(str::trim)
+        .collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("{}: no column {name} in the header", path.display()))
+    };
+    let (ci, cb) = (col("instance_uid")?, col("best_known_steiner")?);
+    let mut out = BTreeMap::new();
+    for (k, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+        let (Some(uid), Some(b)) = (f.get(ci), f.get(cb)) else {
+            return Err(format!("{}:{}: too few columns", path.display(), k + 2));
+        };
+        let b: usize = b.parse().map_err(|_| {
+            format!(
+                "{}:{}: best_known_steiner {b:?} is not a count",
+                path.display(),
+                k + 2
+            )
+        })?;
+        out.insert(uid.to_string(), b);
+    }
+    Ok(out)
+}
+
+fn read_set(path: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read set file {}: {e}", path.display()))?;
+    Ok(text
+        .lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .map(|l| {
+            if l.ends_with(".json") || l.contains('/') {
+                PathBuf::from(l)
+            } else {
+                dir.join(format!("{l}.instance.json"))
+            }
+        })
+        .collect())
+}
+
+struct Row {
+    family: String,
+    uid: String,
+    n: usize,
+    steiner: Option<usize>,
+    obtuse: Option<usize>,
+    best: Option<usize>,
+    first_ms: Option<f64>,
+    total_ms: f64,
+    status: String,
+    ok: bool,
+}
+
+impl Row {
+    fn score(&self) -> f64 {
+        match (self.ok, self.obtuse, self.steiner, self.best) {
+            (true, Some(0), Some(k), Some(b)) => {
+                if k == 0 {
+                    1.0
+                } else {
+                    0.5 + 0.5 * (b as f64 / k as f64).min(1.0)
+                }
+            }
+            (true, Some(o), _, _) if o > 0 => 0.5 * 0.97f64.powi(o as i32),
+            _ => 0.0,
+        }
+    }
+}
+
+fn solve_row(inst: &Instance, best: Option<usize>, time: f64, seed: u64) -> Row {
+    let mut row = Row {
+        family: family(&inst.uid),
+        uid: inst.uid.clone(),
+        n: inst.points.len(),
+        steiner: None,
+        obtuse: None,
+        best,
+        first_ms: None,
+        total_ms: 0.0,
+        status: String::new(),
+        ok: false,
+    };
+    match solve_one(inst, time, seed) {
+        Err(e) => row.status = format!("FAIL {e}"),
+        Ok(s) => {
+            row.steiner = Some(s.report.steiner_points);
+            row.obtuse = Some(s.report.obtuse_triangles);
+            row.first_ms = s.progress.first_feasible_ms;
+            row.total_ms = s.progress.elapsed_ms;
+            row.ok = s.report.valid;
+            row.status = if !s.report.valid {
+                "FAIL".into()
+            } else if s.report.obtuse_triangles > 0 {
+                format!("OBTUSE({})", s.report.obtuse_triangles)
+            } else {
+                "OK".into()
+            };
+        }
+    }
+    row
+}
+
+fn fmt_opt(v: Option<usize>) -> String {
+    v.map(|v| v.to_string()).unwrap_or_else(|| "-".into())
+}
+
+fn fmt_s(ms: Option<f64>) -> String {
+    ms.map(|m| format!("{:.2}", m / 1000.0))
+        .unwrap_or_else(|| "-".into())
+}
+
+fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(v[v.len() / 2])
+}
+
+fn print_total(label: &str, rows: &[&Row]) {
+    let n: usize = rows.iter().map(|r| r.n).sum();
+    let steiner: usize = rows.iter().filter_map(|r| r.steiner).sum();
+    let best: usize = rows.iter().filter_map(|r| r.best).sum();
+    let ok = rows.iter().filter(|r| r.ok && r.obtuse == Some(0)).count();
+    let score: f64 = rows.iter().map(|r| r.score()).sum();
+    let mut firsts: Vec<f64> = rows.iter().filter_map(|r| r.first_ms).collect();
+    let max_first = firsts
+        .iter()
+        .copied()
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+    let med = median(&mut firsts);
+    let ratio = if best > 0 {
+        format!("{:.3}", steiner as f64 / best as f64)
+    } else {
+        "-".into()
+    };
+    println!(
+        "{label:<28} {:>4} inst {n:>6} pts  steiner {steiner:>6}  best {best:>6}  ratio {ratio:>6}  non-obtuse {ok}/{}  first median {}s max {}s  score {score:.2}/{}",
+        rows.len(),
+        rows.len(),
+        fmt_s(med),
+        fmt_s(max_first),
+        rows.len()
+    );
+}
+
+pub fn run(args: Args) -> Result<ExitCode, String> {
+    if !(args.time > 0.0 && args.time.is_finite()) {
+        return Err(format!(
+            "--time must be a positive number of seconds, got {}",
+            args.time
+        ));
+    }
+    let mut paths = args.inputs.clone();
+    if let Some(set) = &args.set {
+        let dir = args
+            .dir
+            .clone()
+            .unwrap_or_else(|| default_path("../shared/instances/challenge"));
+        paths.extend(read_set(set, &dir)?);
+    }
+    if paths.is_empty() {
+        return Err("give instance files, folders or zips, or --set FILE".into());
+    }
+    let best_path = args
+        .best
+        .clone()
+        .unwrap_or_else(|| default_path("../shared/reference/best_known.csv"));
+    let best = if args.best.is_some() || best_path.exists() {
+        read_best(&best_path)?
+    } else {
+        eprintln!(
+            "warning: no best-known file at {}; ratios and scores are left out",
+            best_path.display()
+        );
+        BTreeMap::new()
+    };
+    let mut instances: Vec<Instance> = Vec::new();
+    let mut failed = false;
+    for (source, inst) in load_instances(&paths) {
+        match inst {
+            Ok(i) => instances.push(i),
+            Err(e) => {
+                eprintln!("error: {source}: {e}");
+                failed = true;
+            }
+        }
+    }
+    let jobs = args.jobs.max(1).min(instances.len().max(1));
+    let next = AtomicUsize::new(0);
+    let rows: Mutex<Vec<Option<Row>>> = Mutex::new((0..instances.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(inst) = instances.get(i) else {
+                        break;
+                    };
+                    let row = solve_row(inst, best.get(&inst.uid).copied(), args.time, args.seed);
+                    eprintln!(
+                        "[{}/{}] {} {} steiner={}",
+                        i + 1,
+                        instances.len(),
+                        row.uid,
+                        row.status,
+                        fmt_opt(row.steiner)
+                    );
+                    rows.lock().expect("no panics while holding the lock")[i] = Some(row);
+                }
+            });
+        }
+    });
+    let rows: Vec<Row> = rows
+        .into_inner()
+        .expect("threads joined")
+        .into_iter()
+        .flatten()
+        .collect();
+    println!(
+        "{:<28} {:<45} {:>5} {:>7} {:>6} {:>6} {:>8} {:>8} {:<10} {:>6}",
+        "type",
+        "instance",
+        "n",
+        "steiner",
+        "best",
+        "ratio",
+        "first_s",
+        "total_s",
+        "verified",
+        "score"
+    );
+    for r in &rows {
+        let ratio = match (r.steiner, r.best) {
+            (Some(s), Some(b)) if b > 0 => format!("{:.3}", s as f64 / b as f64),
+            _ => "-".into(),
+        };
+        println!(
+            "{:<28} {:<45} {:>5} {:>7} {:>6} {:>6} {:>8} {:>8.2} {:<10} {:>6.3}",
+            r.family,
+            r.uid,
+            r.n,
+            fmt_opt(r.steiner),
+            fmt_opt(r.best),
+            ratio,
+            fmt_s(r.first_ms),
+            r.total_ms / 1000.0,
+            r.status,
+            r.score()
+        );
+        if !(r.ok && r.obtuse == Some(0)) {
+            failed = true;
+        }
+    }
+    println!();
+    let mut families: Vec<&str> = rows.iter().map(|r| r.family.as_str()).collect();
+    families.sort();
+    families.dedup();
+    for f in families {
+        let group: Vec<&Row> = rows.iter().filter(|r| r.family == f).collect();
+        print_total(f, &group);
+    }
+    print_total("all", &rows.iter().collect::<Vec<_>>());
+    Ok(if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn family_prefix() {
+        assert_eq!(
+            family("simple-polygon-exterior-20_60_8221c868"),
+            "simple-polygon-exterior-20"
+        );
+        assert_eq!(family("cgshop2025_examples_ortho_150_a39ede60"), "ortho");
+        assert_eq!(family("weird"), "other");
+    }
+
+    #[test]
+    fn score_rules() {
+        let mut r = Row {
+            family: "x".into(),
+            uid: "x".into(),
+            n: 1,
+            steiner: Some(20),
+            obtuse: Some(0),
+            best: Some(10),
+            first_ms: None,
+            total_ms: 0.0,
+            status: String::new(),
+            ok: true,
+        };
+        assert!((r.score() - 0.75).abs() < 1e-12);
+        r.obtuse = Some(2);
+        assert!((r.score() - 0.5 * 0.97 * 0.97).abs() < 1e-12);
+        r.ok = false;
+        assert_eq!(r.score(), 0.0);
+    }
 }

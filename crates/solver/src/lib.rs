@@ -1,1 +1,280 @@
-//! placeholder
+//! Non-obtuse triangulation search for CG:SHOP 2025 instances.
+//!
+//! A [`Session`] holds an exact CDT (`nonobtuse-cdt`) as its search state and works in two
+//! phases:
+//! - **construct** (Phase A): greedy insertion of Steiner points (altitude drops onto
+//!   constrained segments, polygon-centre points, simple points on segments, grid points on
+//!   axis-parallel inputs, circumcentre/centroid fallbacks), each chosen by exact trial
+//!   insertion under the cost `S + 2·B_ns + 1.1·B`, until no triangle is obtuse;
+//! - **improve** (Phase B): removal of Steiner points (alone, or two replaced by one),
+//!   accepted only when the result is still non-obtuse with fewer points.
+//!
+//! Work is counted in deterministic *steps*; a seed plus a step budget reproduces a run.
+//! Time enters only through the [`Clock`] trait (no `std::time` inside, so it runs on wasm).
+//!
+//! ```no_run
+//! # fn demo(instance: &nonobtuse_model::Instance) {
+//! use nonobtuse_solver::{Session, SolverOptions};
+//! let mut s = Session::new(instance, SolverOptions::default()).unwrap();
+//! while !s.step_units(100).done {}
+//! let solution = s.best_solution().unwrap();
+//! # }
+//! ```
+
+#![deny(rustdoc::broken_intra_doc_links)]
+
+mod engine;
+pub mod geom;
+pub mod improve;
+mod ortho;
+
+use nonobtuse_model::{Instance, Solution};
+use serde::Serialize;
+
+pub use engine::Engine;
+pub use ortho::is_axis_parallel;
+
+/// Name and version written into every solution's `meta.solver`.
+pub const SOLVER_VERSION: &str = concat!("nonobtuse ", env!("CARGO_PKG_VERSION"));
+
+/// Options of a solver session.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverOptions {
+    /// Seed of the session's random number generator.
+    pub seed: u64,
+    /// Total time budget in milliseconds (measured by the caller's [`Clock`] in [`Session::step`]).
+    pub time_limit_ms: f64,
+    /// Optional cap on the number of steps (deterministic budget).
+    pub max_steps: Option<u64>,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            seed: 0,
+            time_limit_ms: 10_000.0,
+            max_steps: None,
+        }
+    }
+}
+
+/// A source of wall-clock time in milliseconds (native: `Instant`; wasm: `performance.now()`).
+pub trait Clock {
+    /// Milliseconds since an arbitrary fixed origin.
+    fn now_ms(&self) -> f64;
+}
+
+/// The phase a session is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    /// Phase A: inserting points until nothing is obtuse.
+    Construct,
+    /// Phase B: removing points while staying non-obtuse.
+    Improve,
+    /// Finished (budget used up, stopped, or nothing left to try).
+    Done,
+}
+
+/// A summary of a session's state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Progress {
+    /// Current phase.
+    pub phase: Phase,
+    /// Steiner points in the current state.
+    pub steiner: usize,
+    /// Obtuse triangles in the current state.
+    pub obtuse: usize,
+    /// Steiner count of the best non-obtuse solution so far.
+    pub best_steiner: Option<usize>,
+    /// Time spent in [`Session::step`] calls so far.
+    pub elapsed_ms: f64,
+    /// Steps done so far.
+    pub steps: u64,
+    /// Elapsed time when the first non-obtuse state was reached.
+    pub first_feasible_ms: Option<f64>,
+    /// No more work will be done.
+    pub done: bool,
+}
+
+/// The current triangulation in a drawing-friendly form.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Snapshot {
+    /// `x0, y0, x1, y1, …` for vertex ids `0..=max id` (dead ids are NaN).
+    pub positions: Vec<f64>,
+    /// Region triangles, three vertex ids each (CCW).
+    pub triangles: Vec<u32>,
+    /// Per triangle: 0 if not obtuse, else the obtuse corner + 1.
+    pub obtuse: Vec<u8>,
+    /// Constrained (boundary/constraint) edges as vertex id pairs.
+    pub constrained_edges: Vec<u32>,
+    /// Input vertices are ids `0..num_input`.
+    pub num_input: u32,
+    /// Vertices touched by the last step.
+    pub changed: Vec<u32>,
+}
+
+/// Why a session could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum SolverError {
+    /// The instance failed validation.
+    #[error("invalid instance {uid}: {message}")]
+    InvalidInstance {
+        /// The instance uid.
+        uid: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The CDT of the input could not be built.
+    #[error("could not triangulate instance {uid}: {message}")]
+    Triangulation {
+        /// The instance uid.
+        uid: String,
+        /// The kernel's error.
+        message: String,
+    },
+}
+
+/// A solver run on one instance, driven step by step.
+pub struct Session {
+    engine: Engine,
+    options: SolverOptions,
+    elapsed_ms: f64,
+    first_feasible_ms: Option<f64>,
+    stopped: bool,
+}
+
+impl Session {
+    /// Starts a session: validates the instance and builds the initial CDT.
+    pub fn new(instance: &Instance, options: SolverOptions) -> Result<Session, SolverError> {
+        if let Err(errors) = nonobtuse_model::validate_instance(instance) {
+            let message = errors
+                .iter()
+                .map(|e| e.to_string())
+                .collect::<Vec<_>>()
+                .join("; ");
+            return Err(SolverError::InvalidInstance {
+                uid: instance.uid.clone(),
+                message,
+            });
+        }
+        let engine =
+            Engine::new(instance, options.seed).map_err(|message| SolverError::Triangulation {
+                uid: instance.uid.clone(),
+                message,
+            })?;
+        let mut s = Session {
+            engine,
+            options,
+            elapsed_ms: 0.0,
+            first_feasible_ms: None,
+            stopped: false,
+        };
+        if s.engine.obtuse() == 0 {
+            s.first_feasible_ms = Some(0.0);
+        }
+        Ok(s)
+    }
+
+    fn budget_left(&self) -> bool {
+        !self.stopped
+            && self
+                .options
+                .max_steps
+                .is_none_or(|m| self.engine.steps() < m)
+            && !self.engine.finished()
+    }
+
+    fn one_step(&mut self) {
+        self.engine.step();
+        if self.first_feasible_ms.is_none() && self.engine.obtuse() == 0 {
+            self.first_feasible_ms = Some(self.elapsed_ms);
+        }
+    }
+
+    /// Does up to `n` deterministic steps of work.
+    pub fn step_units(&mut self, n: u64) -> Progress {
+        for _ in 0..n {
+            if !self.budget_left() {
+                break;
+            }
+            self.one_step();
+        }
+        self.progress()
+    }
+
+    /// Works until `slice_ms` (by `clock`) is used up, the time limit is reached, or the
+    /// session is done.
+    pub fn step(&mut self, clock: &dyn Clock, slice_ms: f64) -> Progress {
+        let start = clock.now_ms();
+        let base = self.elapsed_ms;
+        while self.budget_left() && self.elapsed_ms < self.options.time_limit_ms {
+            // Time is recorded before the step so that first_feasible_ms includes it.
+            self.engine.step();
+            self.elapsed_ms = base + (clock.now_ms() - start);
+            if self.first_feasible_ms.is_none() && self.engine.obtuse() == 0 {
+                self.first_feasible_ms = Some(self.elapsed_ms);
+            }
+            if clock.now_ms() - start >= slice_ms {
+                break;
+            }
+        }
+        self.elapsed_ms = base + (clock.now_ms() - start);
+        if self.elapsed_ms >= self.options.time_limit_ms {
+            self.stopped = true;
+        }
+        self.progress()
+    }
+
+    /// The current progress.
+    pub fn progress(&self) -> Progress {
+        let done = !self.budget_left();
+        Progress {
+            phase: if done {
+                Phase::Done
+            } else {
+                self.engine.phase()
+            },
+            steiner: self.engine.steiner(),
+            obtuse: self.engine.obtuse(),
+            best_steiner: self.engine.best_feasible_steiner(),
+            elapsed_ms: self.elapsed_ms,
+            steps: self.engine.steps(),
+            first_feasible_ms: self.first_feasible_ms,
+            done,
+        }
+    }
+
+    /// A one-line description of the current state (for debugging tools).
+    #[doc(hidden)]
+    pub fn debug_state(&self) -> String {
+        self.engine.debug_state()
+    }
+
+    /// The current triangulation for drawing.
+    pub fn snapshot(&self) -> Snapshot {
+        self.engine.snapshot()
+    }
+
+    /// Stops the session: later steps do nothing.
+    pub fn stop(&mut self) {
+        self.stopped = true;
+    }
+
+    /// The best solution so far: the non-obtuse one with the fewest Steiner points, or the
+    /// state with the fewest obtuse triangles if none is non-obtuse yet.
+    pub fn best_solution(&self) -> Option<Solution> {
+        let mut sol = self.engine.best_solution()?;
+        sol.meta
+            .insert("solver".into(), serde_json::Value::from(SOLVER_VERSION));
+        sol.meta
+            .insert("seed".into(), serde_json::Value::from(self.options.seed));
+        sol.meta.insert(
+            "time_limit_ms".into(),
+            serde_json::Value::from(self.options.time_limit_ms),
+        );
+        sol.meta
+            .insert("steps".into(), serde_json::Value::from(self.engine.steps()));
+        Some(sol)
+    }
+}

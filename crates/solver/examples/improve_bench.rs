@@ -1,0 +1,200 @@
+//! Benchmark of the improvement moves: for each instance, run the session to its first
+//! non-obtuse state, then the [`Improver`] for a fixed time, and print a table against the
+//! best known counts.
+//!
+//! `cargo run --release -p nonobtuse-solver --example improve_bench -- [--time S] [--seed N]
+//! [--set FILE] [INSTANCE_FILE_OR_UID...]`
+//!
+//! Without instances it reads `bench/quick-set.txt`. Uids are looked up in
+//! `../shared/instances/challenge/` and best known counts in
+//! `../shared/reference/best_known.csv` (relative to the repository root).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use nonobtuse_model::Instance;
+use nonobtuse_solver::improve::{
+    Improver, MoveKind, MoveOutcome, cdt_from_solution, polish, solution_from_cdt,
+};
+use nonobtuse_solver::{Phase, Session, SolverOptions};
+
+fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn load(arg: &str) -> Result<Instance, String> {
+    let path = if Path::new(arg).exists() {
+        PathBuf::from(arg)
+    } else {
+        repo_root()
+            .join("../shared/instances/challenge")
+            .join(format!("{arg}.instance.json"))
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    nonobtuse_model::parse_instance(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn best_known() -> BTreeMap<String, usize> {
+    let path = repo_root().join("../shared/reference/best_known.csv");
+    let mut out = BTreeMap::new();
+    if let Ok(text) = std::fs::read_to_string(path) {
+        for line in text.lines().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            if f.len() >= 5
+                && let Ok(v) = f[4].parse()
+            {
+                out.insert(f[0].to_string(), v);
+            }
+        }
+    }
+    out
+}
+
+fn main() {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut time_s = 10.0;
+    let mut seed = 0u64;
+    let mut set: Option<String> = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--time" => {
+                time_s = args[i + 1].parse().expect("--time S");
+                args.drain(i..i + 2);
+            }
+            "--seed" => {
+                seed = args[i + 1].parse().expect("--seed N");
+                args.drain(i..i + 2);
+            }
+            "--set" => {
+                set = Some(args[i + 1].clone());
+                args.drain(i..i + 2);
+            }
+            _ => i += 1,
+        }
+    }
+    if args.is_empty() || set.is_some() {
+        let file = set
+            .map(PathBuf::from)
+            .unwrap_or_else(|| repo_root().join("bench/quick-set.txt"));
+        let text = std::fs::read_to_string(&file).expect("quick set file");
+        args.extend(
+            text.lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty() && !l.starts_with('#'))
+                .map(String::from),
+        );
+    }
+    let known = best_known();
+    println!(
+        "{:<44} {:>4} {:>6} {:>6} {:>5} {:>6} {:>6} {:>7}  moves tried/improved(+plateau)",
+        "instance", "n", "constr", "impr", "best", "ratio", "c_ms", "steps"
+    );
+    let (mut sum_c, mut sum_i, mut sum_b) = (0usize, 0usize, 0usize);
+    for arg in &args {
+        let inst = match load(arg) {
+            Ok(i) => i,
+            Err(e) => {
+                eprintln!("{e}");
+                continue;
+            }
+        };
+        let t0 = Instant::now();
+        let mut session = Session::new(
+            &inst,
+            SolverOptions {
+                seed,
+                time_limit_ms: f64::INFINITY,
+                max_steps: None,
+            },
+        )
+        .expect("session");
+        loop {
+            let p = session.step_units(1);
+            if p.phase != Phase::Construct || p.done {
+                break;
+            }
+        }
+        let construct_ms = t0.elapsed().as_secs_f64() * 1000.0;
+        let Some(sol) = session.best_solution() else {
+            println!("{:<44} no solution", inst.uid);
+            continue;
+        };
+        let mut cdt = match cdt_from_solution(&inst, &sol) {
+            Ok(c) => c,
+            Err(e) => {
+                println!("{:<44} warm start failed: {e}", inst.uid);
+                continue;
+            }
+        };
+        if cdt.obtuse_count() != 0 {
+            println!(
+                "{:<44} construction not non-obtuse ({} obtuse)",
+                inst.uid,
+                cdt.obtuse_count()
+            );
+            continue;
+        }
+        let constructed = cdt.steiner_count();
+        let mut imp = Improver::new(seed);
+        let t1 = Instant::now();
+        while t1.elapsed().as_secs_f64() < time_s {
+            if let MoveOutcome::Idle = imp.step(&mut cdt) {
+                break;
+            }
+        }
+        let polished = polish(&mut cdt);
+        let improved = cdt.steiner_count();
+        let out = solution_from_cdt(&cdt, &inst.uid);
+        let report = nonobtuse_verify::verify(&inst, &out);
+        let best = known.get(&inst.uid).copied();
+        let st = imp.stats();
+        let moves: Vec<String> = MoveKind::ALL
+            .iter()
+            .map(|k| {
+                let i = k.index();
+                format!(
+                    "{}:{}/{}(+{})",
+                    k.name(),
+                    st.tried[i],
+                    st.improved[i],
+                    st.plateau[i]
+                )
+            })
+            .collect();
+        let maxbits = cdt
+            .steiner_vertices()
+            .iter()
+            .map(|&v| cdt.point(v).bit_size())
+            .max()
+            .unwrap_or(0);
+        println!(
+            "{:<44} {:>4} {:>6} {:>6} {:>5} {:>6} {:>6.0} {:>7}  {} polish={} maxbits={} {}",
+            inst.uid,
+            inst.points.len(),
+            constructed,
+            improved,
+            best.map(|b| b.to_string()).unwrap_or("-".into()),
+            best.map(|b| format!("{:.2}", improved as f64 / b.max(1) as f64))
+                .unwrap_or("-".into()),
+            construct_ms,
+            st.steps,
+            moves.join(" "),
+            polished,
+            maxbits,
+            if report.non_obtuse() {
+                "verified"
+            } else {
+                "VERIFY-FAILED"
+            }
+        );
+        sum_c += constructed;
+        sum_i += improved;
+        sum_b += best.unwrap_or(0);
+    }
+    println!(
+        "total: constructed {sum_c}, improved {sum_i}, best known {sum_b}, ratio {:.3}",
+        sum_i as f64 / sum_b.max(1) as f64
+    );
+}

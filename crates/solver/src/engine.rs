@@ -1,0 +1,829 @@
+//! The search engine: greedy construction (Phase A) and point removal (Phase B) on an exact
+//! CDT, one deterministic step at a time.
+
+use nonobtuse_cdt::{Cdt, TriId, VertexId};
+use nonobtuse_exact::Point;
+use nonobtuse_model::{Instance, Solution};
+use rand_core::{RngCore, SeedableRng};
+use rand_pcg::Pcg64;
+
+use crate::geom::{
+    self, MAX_CANDIDATE_BITS, circumcenter, foot_inside, inner_point, polygon_center_candidates,
+    segment_candidates,
+};
+use crate::ortho::{grid_candidate, is_axis_parallel};
+use crate::{Phase, Snapshot};
+
+/// Obtuse triangles targeted per construction step.
+const MAX_TARGETS: usize = 10;
+/// Root moves that get a second-level lookahead.
+const LOOKAHEAD_ROOTS: usize = 4;
+/// Follow-up moves evaluated per lookahead root.
+const LOOKAHEAD_CHILDREN: usize = 12;
+/// Construction attempts (restarts) per session.
+const MAX_ATTEMPTS: u32 = 64;
+
+#[derive(Clone)]
+struct Best {
+    obtuse: usize,
+    steiner: usize,
+    solution: Solution,
+}
+
+/// The search state and its bookkeeping.
+pub struct Engine {
+    cdt: Cdt,
+    uid: String,
+    rng: Pcg64,
+    steps: u64,
+    phase: Phase,
+    axis: bool,
+    threat: Vec<u32>,
+    construct_steps: u64,
+    construct_budget: u64,
+    best: Option<Best>,
+    changed: Vec<u32>,
+    queue: Vec<VertexId>,
+    pass_success: bool,
+    merge_mode: bool,
+    finished: bool,
+    lookahead: bool,
+    /// The initial CDT, for restarts.
+    initial: Cdt,
+    /// Construction attempts started so far (each restart varies the strategy).
+    attempt: u32,
+    /// Fewest obtuse triangles in this attempt, and the construction step it was reached.
+    attempt_min: (usize, u64),
+    n: usize,
+    /// Improvement passes started in this attempt.
+    passes: u32,
+}
+
+fn cost_of(cdt: &Cdt) -> f64 {
+    let obt = cdt.obtuse_triangles();
+    let ns = obt.iter().filter(|&&t| !superseded(cdt, t)).count();
+    cdt.steiner_count() as f64 + 2.0 * ns as f64 + 1.1 * obt.len() as f64
+}
+
+/// An obtuse triangle is superseded when a neighbour across one of the two edges at its
+/// obtuse vertex is obtuse with its obtuse corner facing that shared edge (fixing the
+/// neighbour splits this one too).
+fn superseded(cdt: &Cdt, t: TriId) -> bool {
+    let Some(k) = cdt.obtuse_corner(t) else {
+        return false;
+    };
+    for e in [(k + 1) % 3, (k + 2) % 3] {
+        if let Some(n) = cdt.neighbor(t, e)
+            && cdt.in_region(n)
+            && let Some(c) = cdt.obtuse_corner(n)
+            && cdt.neighbor(n, c) == Some(t)
+        {
+            return true;
+        }
+    }
+    false
+}
+
+impl Engine {
+    /// Builds the initial CDT.
+    pub fn new(instance: &Instance, seed: u64) -> Result<Engine, String> {
+        let cdt = Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        )
+        .map_err(|e| e.to_string())?;
+        let cdt_initial = cdt.clone();
+        let n = instance.points.len() as u64;
+        let mut e = Engine {
+            cdt,
+            uid: instance.uid.clone(),
+            rng: Pcg64::seed_from_u64(seed),
+            steps: 0,
+            phase: Phase::Construct,
+            axis: is_axis_parallel(instance),
+            threat: Vec::new(),
+            construct_steps: 0,
+            construct_budget: 400 * n + 20_000,
+            best: None,
+            changed: Vec::new(),
+            queue: Vec::new(),
+            pass_success: false,
+            merge_mode: false,
+            finished: false,
+            lookahead: false,
+            initial: cdt_initial,
+            attempt: 0,
+            attempt_min: (usize::MAX, 0),
+            n: n as usize,
+            passes: 0,
+        };
+        e.record_best();
+        if e.cdt.obtuse_count() == 0 {
+            e.phase = Phase::Improve;
+        }
+        Ok(e)
+    }
+
+    /// Steps done.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Obtuse triangles now.
+    pub fn obtuse(&self) -> usize {
+        self.cdt.obtuse_count()
+    }
+    /// Steiner points now.
+    pub fn steiner(&self) -> usize {
+        self.cdt.steiner_count()
+    }
+    /// Current phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+    /// Nothing left to do.
+    pub fn finished(&self) -> bool {
+        self.finished
+    }
+    /// The read-only CDT (for tests and tools).
+    pub fn cdt(&self) -> &Cdt {
+        &self.cdt
+    }
+
+    /// Steiner count of the best non-obtuse state.
+    pub fn best_feasible_steiner(&self) -> Option<usize> {
+        self.best
+            .as_ref()
+            .filter(|b| b.obtuse == 0)
+            .map(|b| b.steiner)
+    }
+
+    /// The best solution so far (without solver meta).
+    pub fn best_solution(&self) -> Option<Solution> {
+        self.best.as_ref().map(|b| b.solution.clone())
+    }
+
+    fn rand_below(&mut self, n: usize) -> usize {
+        if n == 0 {
+            0
+        } else {
+            (self.rng.next_u64() % n as u64) as usize
+        }
+    }
+
+    fn shuffle<T>(&mut self, v: &mut [T]) {
+        for i in (1..v.len()).rev() {
+            let j = self.rand_below(i + 1);
+            v.swap(i, j);
+        }
+    }
+
+    fn solution(&self) -> Solution {
+        let n = self.cdt.num_input();
+        let steiner = self.cdt.steiner_vertices();
+        let mut index = vec![usize::MAX; self.max_id() + 1];
+        for (i, slot) in index.iter_mut().enumerate().take(n) {
+            *slot = i;
+        }
+        for (k, &v) in steiner.iter().enumerate() {
+            index[v as usize] = n + k;
+        }
+        let edges = self
+            .cdt
+            .region_edges()
+            .into_iter()
+            .map(|[a, b]| [index[a as usize], index[b as usize]])
+            .collect();
+        Solution {
+            instance_uid: self.uid.clone(),
+            steiner: steiner.iter().map(|&v| self.cdt.point(v).clone()).collect(),
+            edges,
+            meta: serde_json::Map::new(),
+        }
+    }
+
+    fn max_id(&self) -> usize {
+        let n = self.cdt.num_input();
+        let s = self
+            .cdt
+            .steiner_vertices()
+            .last()
+            .map(|&v| v as usize)
+            .unwrap_or(0);
+        s.max(n.saturating_sub(1))
+    }
+
+    fn record_best(&mut self) {
+        let obtuse = self.cdt.obtuse_count();
+        let steiner = self.cdt.steiner_count();
+        let better = match &self.best {
+            None => true,
+            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner),
+        };
+        if better {
+            let solution = self.solution();
+            self.best = Some(Best {
+                obtuse,
+                steiner,
+                solution,
+            });
+        }
+    }
+
+    /// One unit of work.
+    pub fn step(&mut self) {
+        if self.finished {
+            return;
+        }
+        self.steps += 1;
+        match self.phase {
+            Phase::Construct => self.construct_step(),
+            Phase::Improve => self.improve_step(),
+            Phase::Done => self.finished = true,
+        }
+    }
+
+    // ---------------------------------------------------------------- Phase A
+
+    fn targets(&mut self) -> Vec<TriId> {
+        let obt = self.cdt.obtuse_triangles();
+        let mut ns: Vec<TriId> = Vec::new();
+        let mut facing: Vec<TriId> = Vec::new();
+        let mut rest: Vec<TriId> = Vec::new();
+        for &t in &obt {
+            let k = self.cdt.obtuse_corner(t).unwrap_or(0);
+            if self.cdt.is_constrained(t, k) {
+                facing.push(t);
+            } else if !superseded(&self.cdt, t) {
+                ns.push(t);
+            } else {
+                rest.push(t);
+            }
+        }
+        self.shuffle(&mut ns);
+        self.shuffle(&mut facing);
+        self.shuffle(&mut rest);
+        let mut out: Vec<TriId> = Vec::new();
+        facing.truncate(MAX_TARGETS / 2);
+        out.extend(facing);
+        let room = MAX_TARGETS.saturating_sub(out.len());
+        ns.truncate(room);
+        out.extend(ns);
+        if out.is_empty() {
+            rest.truncate(MAX_TARGETS);
+            out = rest;
+        }
+        out
+    }
+
+    /// The CCW cycle of triangle `t` starting at corner `k`, with the owner (triangle, edge
+    /// index) of each cycle edge `cycle[i] -> cycle[i + 1]`.
+    fn tri_cycle(&self, t: TriId, k: u8) -> Vec<(VertexId, Option<(TriId, u8)>)> {
+        let tri = self.cdt.triangle(t);
+        let k = k as usize;
+        (0..3)
+            .map(|j| (tri[(k + j) % 3], Some((t, ((k + j + 2) % 3) as u8))))
+            .collect()
+    }
+
+    /// Grows a CCW cycle across its unconstrained edges (those selected by `pick`) by the
+    /// triangle on the other side, keeping the cycle simple.
+    fn expand(
+        &self,
+        cycle: &[(VertexId, Option<(TriId, u8)>)],
+        used: &mut Vec<TriId>,
+        pick: &dyn Fn(usize) -> bool,
+    ) -> Vec<(VertexId, Option<(TriId, u8)>)> {
+        let mut next: Vec<(VertexId, Option<(TriId, u8)>)> = Vec::new();
+        let m = cycle.len();
+        for (i, &(v, e)) in cycle.iter().enumerate() {
+            next.push((v, e));
+            if !pick(i) {
+                continue;
+            }
+            let Some((owner, ei)) = e else {
+                continue;
+            };
+            if self.cdt.is_constrained(owner, ei) {
+                continue;
+            }
+            let Some(n) = self.cdt.neighbor(owner, ei) else {
+                continue;
+            };
+            if !self.cdt.in_region(n) || used.contains(&n) {
+                continue;
+            }
+            let w = cycle[(i + 1) % m].0;
+            let nt = self.cdt.triangle(n);
+            let Some(r) = nt.iter().copied().find(|&x| x != v && x != w) else {
+                continue;
+            };
+            if cycle.iter().any(|c| c.0 == r) || next.iter().any(|c| c.0 == r) {
+                continue;
+            }
+            let idx = |x: VertexId| (0..3).find(|&j| nt[j] == x).map(|j| j as u8);
+            let (Some(iv), Some(iw)) = (idx(v), idx(w)) else {
+                continue;
+            };
+            used.push(n);
+            // edge v -> r is opposite w; edge r -> w is opposite v.
+            let last = next.len() - 1;
+            next[last].1 = Some((n, iw));
+            next.push((r, Some((n, iv))));
+        }
+        next
+    }
+
+    fn cycle_points(&self, cycle: &[(VertexId, Option<(TriId, u8)>)]) -> Vec<Point> {
+        cycle.iter().map(|c| self.cdt.point(c.0).clone()).collect()
+    }
+
+    /// Chain edges (p, q) bounding the one-ring of segment edge `i` of triangle `t`.
+    fn side_chain(&self, t: TriId, i: u8) -> Vec<(Point, Point)> {
+        let tri = self.cdt.triangle(t);
+        let i = i as usize;
+        let apex = tri[i];
+        let u = tri[(i + 1) % 3];
+        let w = tri[(i + 2) % 3];
+        let mut out = Vec::new();
+        // edges w -> apex (opposite u) and apex -> u (opposite w)
+        for (p, q, e) in [(w, apex, (i + 1) % 3), (apex, u, (i + 2) % 3)] {
+            let e = e as u8;
+            let mut expanded = false;
+            if !self.cdt.is_constrained(t, e)
+                && let Some(n) = self.cdt.neighbor(t, e)
+                && self.cdt.in_region(n)
+            {
+                let nt = self.cdt.triangle(n);
+                if let Some(r) = nt.iter().copied().find(|&x| x != p && x != q) {
+                    out.push((self.cdt.point(p).clone(), self.cdt.point(r).clone()));
+                    out.push((self.cdt.point(r).clone(), self.cdt.point(q).clone()));
+                    expanded = true;
+                }
+            }
+            if !expanded {
+                out.push((self.cdt.point(p).clone(), self.cdt.point(q).clone()));
+            }
+        }
+        out
+    }
+
+    fn threat_of(&self, v: VertexId) -> u32 {
+        self.threat.get(v as usize).copied().unwrap_or(0)
+    }
+
+    fn bump_threat(&mut self, v: VertexId) {
+        let i = v as usize;
+        if self.threat.len() <= i {
+            self.threat.resize(i + 1, 0);
+        }
+        self.threat[i] += 1;
+    }
+
+    /// Candidate points for fixing triangle `t` (obtuse at corner `k`).
+    fn candidates(&self, t: TriId) -> Vec<Point> {
+        let Some(k) = self.cdt.obtuse_corner(t) else {
+            return Vec::new();
+        };
+        let tri = self.cdt.triangle(t);
+        let ku = k as usize;
+        let qv = tri[ku];
+        let q = self.cdt.point(qv);
+        let a = self.cdt.point(tri[(ku + 1) % 3]);
+        let b = self.cdt.point(tri[(ku + 2) % 3]);
+        let threat = self.threat_of(qv);
+        let mut out: Vec<Point> = Vec::new();
+        let centroid = inner_point(q, a, b);
+        if threat >= 20 {
+            out.push(centroid);
+            return out;
+        }
+        let cc = circumcenter(q, a, b).map(|c| {
+            if c.bit_size() <= 64 {
+                c
+            } else {
+                let (x, y) = c.to_f64();
+                let r = Point::distance2_f64(&c, q).sqrt();
+                geom::snap(x, y, r / 64.0).unwrap_or(c)
+            }
+        });
+        if threat >= 10 {
+            if let Some(c) = cc
+                && c.bit_size() <= MAX_CANDIDATE_BITS
+            {
+                out.push(c);
+            }
+            if let Some(f) = foot_inside(q, a, b) {
+                out.push(f);
+            }
+            out.push(Point::midpoint(a, b));
+            out.push(centroid);
+            return out;
+        }
+        // 1. Altitude foot of the obtuse vertex on its long edge.
+        if let Some(f) = foot_inside(q, a, b) {
+            out.push(f);
+        }
+        // 2. Points on the long edge when it is a constrained segment.
+        if self.cdt.is_constrained(t, k) {
+            let mut chain = self.side_chain(t, k);
+            if let Some(n) = self.cdt.neighbor(t, k)
+                && self.cdt.in_region(n)
+                && let Some(j) = (0..3u8).find(|&j| self.cdt.neighbor(n, j) == Some(t))
+            {
+                chain.extend(self.side_chain(n, j));
+            }
+            out.extend(segment_candidates(a, b, &chain));
+        } else {
+            // 3. Polygon centres of T with its neighbour(s).
+            let tc = self.tri_cycle(t, k);
+            let mut used = vec![t];
+            // tri_cycle starts at q: edge 1 (a -> b) is the long edge.
+            let quad = self.expand(&tc, &mut used, &|i| i == 1);
+            let hex = self.expand(&quad, &mut used, &|_| true);
+            for poly in [&quad, &hex] {
+                let pts = self.cycle_points(poly);
+                for (v, x) in polygon_center_candidates(&pts, 6) {
+                    if v <= 1 {
+                        out.push(x);
+                    }
+                }
+            }
+        }
+        // 4. Other constrained edges of T: feet of the opposite vertex.
+        for e in 0..3u8 {
+            if e != k && self.cdt.is_constrained(t, e) {
+                let p = self.cdt.point(tri[e as usize]);
+                let u = self.cdt.point(tri[(e as usize + 1) % 3]);
+                let w = self.cdt.point(tri[(e as usize + 2) % 3]);
+                if let Some(f) = foot_inside(p, u, w) {
+                    out.push(f);
+                }
+            }
+        }
+        // 5. Grid point on axis-parallel inputs.
+        if self.axis
+            && let Some(g) = grid_candidate(&self.cdt, t, k)
+        {
+            out.push(g);
+        }
+        // 6. Circumcentre, midpoint of the long edge, centroid.
+        if let Some(c) = cc
+            && c.bit_size() <= MAX_CANDIDATE_BITS
+        {
+            out.push(c);
+        }
+        out.push(Point::midpoint(a, b));
+        out.push(centroid);
+        out
+    }
+
+    /// Inserts `p` on trial and returns the cost afterwards (None if the insertion fails or
+    /// adds no point).
+    fn trial(&mut self, p: &Point, hint: TriId) -> Option<f64> {
+        let before = self.cdt.steiner_count();
+        let cp = self.cdt.checkpoint();
+        let ok = self.cdt.insert_from(p.clone(), hint).is_ok() && self.cdt.steiner_count() > before;
+        let c = if ok { Some(cost_of(&self.cdt)) } else { None };
+        self.cdt.rollback(cp);
+        c
+    }
+
+    /// Best cost after inserting `p` and then one follow-up among triangles it created.
+    fn trial2(&mut self, p: &Point, base: f64, hint: TriId) -> f64 {
+        let cp = self.cdt.checkpoint();
+        if self.cdt.insert_from(p.clone(), hint).is_err() {
+            self.cdt.rollback(cp);
+            return f64::INFINITY;
+        }
+        let created = self.cdt.created_since(&cp);
+        let mut best = base;
+        let mut kids: Vec<(Point, TriId)> = Vec::new();
+        for &t in &created {
+            if self.cdt.in_region(t) && self.cdt.obtuse_corner(t).is_some() {
+                kids.extend(self.candidates(t).into_iter().map(|p| (p, t)));
+            }
+            if kids.len() >= LOOKAHEAD_CHILDREN {
+                break;
+            }
+        }
+        kids.truncate(LOOKAHEAD_CHILDREN);
+        for (k, h) in &kids {
+            if let Some(c) = self.trial(k, *h) {
+                best = best.min(c);
+            }
+        }
+        self.cdt.rollback(cp);
+        best
+    }
+
+    fn construct_step(&mut self) {
+        self.construct_steps += 1;
+        if self.cdt.obtuse_count() == 0 {
+            self.phase = Phase::Improve;
+            return;
+        }
+        if self.construct_steps > self.construct_budget {
+            self.phase = Phase::Done;
+            self.finished = true;
+            return;
+        }
+        let obt = self.cdt.obtuse_count();
+        if obt < self.attempt_min.0 {
+            self.attempt_min = (obt, self.construct_steps);
+        }
+        let stall = 40 + self.n as u64 / 2;
+        if self.construct_steps - self.attempt_min.1 > stall
+            || self.cdt.steiner_count() > 6 * self.n + 100
+        {
+            self.restart();
+            return;
+        }
+        let targets = self.targets();
+        let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId)> = Vec::new();
+        let mut order = 0usize;
+        for &t in &targets {
+            let Some(k) = self.cdt.obtuse_corner(t) else {
+                continue;
+            };
+            let qv = self.cdt.triangle(t)[k as usize];
+            let mut cands = self.candidates(t);
+            cands.sort();
+            cands.dedup();
+            for p in cands {
+                if p.bit_size() > MAX_CANDIDATE_BITS {
+                    continue;
+                }
+                if let Some(c) = self.trial(&p, t) {
+                    scored.push((c, p.bit_size(), order, p, qv, t));
+                    order += 1;
+                }
+            }
+        }
+        if scored.is_empty() {
+            // Fallback that always makes progress: a point strictly inside an obtuse triangle.
+            let obt = self.cdt.obtuse_triangles();
+            let t = obt[self.rand_below(obt.len())];
+            let tri = self.cdt.triangle(t);
+            let [a, b, c] = tri.map(|v| self.cdt.point(v).clone());
+            let p = inner_point(&a, &b, &c);
+            self.apply(p, tri[0]);
+            return;
+        }
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        if std::env::var_os("NONOBTUSE_DEBUG_CANDS").is_some() {
+            for s in &scored {
+                eprintln!(
+                    "   cand cost={:.2} bits={} target_v={} {}",
+                    s.0, s.1, s.4, s.3
+                );
+            }
+        }
+        // Lookahead on the best few roots.
+        if scored.len() > 1 && self.cdt.obtuse_count() > 1 && self.lookahead {
+            let roots = scored.len().min(LOOKAHEAD_ROOTS);
+            let mut best_i = 0;
+            let mut best_v = f64::INFINITY;
+            #[allow(clippy::needless_range_loop)]
+            for i in 0..roots {
+                let (c0, p, hint) = (scored[i].0, scored[i].3.clone(), scored[i].5);
+                let v = self.trial2(&p, c0, hint);
+                if v < best_v - 1e-9 {
+                    best_v = v;
+                    best_i = i;
+                }
+            }
+            let (_, _, _, p, qv, _) = scored.swap_remove(best_i);
+            self.apply(p, qv);
+        } else {
+            let (_, _, _, p, qv, _) = scored.swap_remove(0);
+            self.apply(p, qv);
+        }
+    }
+
+    /// Starts a new construction attempt from the initial CDT with the next strategy.
+    fn restart(&mut self) {
+        self.attempt += 1;
+        self.cdt = self.initial.clone();
+        self.threat.clear();
+        self.queue.clear();
+        self.merge_mode = false;
+        self.pass_success = false;
+        self.passes = 0;
+        self.lookahead = self.attempt % 2 == 1;
+        self.attempt_min = (usize::MAX, self.construct_steps);
+        self.phase = if self.cdt.obtuse_count() == 0 {
+            Phase::Improve
+        } else {
+            Phase::Construct
+        };
+    }
+
+    fn apply(&mut self, p: Point, target_vertex: VertexId) {
+        self.bump_threat(target_vertex);
+        self.changed.clear();
+        match self.cdt.insert(p) {
+            Ok(v) => {
+                self.changed.push(v);
+                self.bump_threat(v);
+                if let Some(t) = self.threat.get_mut(v as usize) {
+                    *t = 0;
+                }
+            }
+            Err(_) => {
+                // Nothing inserted: raise the threat so the next attempt uses fallbacks.
+                self.bump_threat(target_vertex);
+            }
+        }
+        self.record_best();
+        if self.cdt.obtuse_count() == 0 {
+            self.phase = Phase::Improve;
+        }
+    }
+
+    // ---------------------------------------------------------------- Phase B
+
+    fn improve_step(&mut self) {
+        if self.cdt.obtuse_count() > 0 {
+            // A repair left obtuse triangles (should not happen): go back to construction.
+            self.phase = Phase::Construct;
+            return;
+        }
+        if self.queue.is_empty() {
+            if self.pass_success || self.passes == 0 {
+                self.pass_success = false;
+            } else if !self.merge_mode {
+                self.merge_mode = true;
+            } else {
+                self.restart_or_finish();
+                return;
+            }
+            let mut q = self.cdt.steiner_vertices();
+            if q.is_empty() {
+                self.phase = Phase::Done;
+                self.finished = true;
+                return;
+            }
+            self.shuffle(&mut q);
+            self.queue = q;
+            self.passes += 1;
+            return;
+        }
+        let v = self.queue.pop().expect("non-empty");
+        if !self.cdt.steiner_vertices().contains(&v) {
+            return;
+        }
+        self.changed.clear();
+        if self.merge_mode {
+            self.try_merge(v);
+        } else {
+            let cp = self.cdt.checkpoint();
+            if self.cdt.remove(v).is_ok() && self.cdt.obtuse_count() == 0 {
+                self.cdt.commit(cp);
+                self.changed.push(v);
+                self.pass_success = true;
+                self.record_best();
+            } else {
+                self.cdt.rollback(cp);
+            }
+        }
+    }
+
+    /// After a finished improvement pass: try another construction (a different strategy
+    /// may find fewer points) while attempts remain; the best solution is kept throughout.
+    fn restart_or_finish(&mut self) {
+        if self.attempt < MAX_ATTEMPTS {
+            self.restart();
+        } else {
+            self.phase = Phase::Done;
+            self.finished = true;
+        }
+    }
+
+    /// Removes `v` and one adjacent Steiner point, then tries to repair with one insertion.
+    fn try_merge(&mut self, v: VertexId) {
+        let mut nbrs: Vec<VertexId> = Vec::new();
+        for t in self.cdt.vertex_triangles(v) {
+            for w in self.cdt.triangle(t) {
+                if w != v && self.cdt.is_steiner(w) && !nbrs.contains(&w) {
+                    nbrs.push(w);
+                }
+            }
+        }
+        nbrs.sort();
+        for u in nbrs {
+            let cp = self.cdt.checkpoint();
+            if self.cdt.remove(v).is_err() || self.cdt.remove(u).is_err() {
+                self.cdt.rollback(cp);
+                continue;
+            }
+            if self.cdt.obtuse_count() == 0 {
+                self.cdt.commit(cp);
+                self.pass_success = true;
+                self.record_best();
+                return;
+            }
+            let obt = self.cdt.obtuse_triangles();
+            if obt.len() <= 6 {
+                let mut cands: Vec<Point> = Vec::new();
+                for &t in &obt {
+                    cands.extend(self.candidates(t));
+                }
+                cands.sort();
+                cands.dedup();
+                for p in cands {
+                    let inner = self.cdt.checkpoint();
+                    if self.cdt.insert(p).is_ok() && self.cdt.obtuse_count() == 0 {
+                        self.cdt.commit(inner);
+                        self.cdt.commit(cp);
+                        self.pass_success = true;
+                        self.record_best();
+                        return;
+                    }
+                    self.cdt.rollback(inner);
+                }
+            }
+            self.cdt.rollback(cp);
+        }
+    }
+
+    /// A one-line description of the current state.
+    pub fn debug_state(&self) -> String {
+        let bits = self
+            .cdt
+            .steiner_vertices()
+            .iter()
+            .map(|&v| self.cdt.point(v).bit_size())
+            .max()
+            .unwrap_or(0);
+        let mut extra = String::new();
+        if std::env::var_os("NONOBTUSE_DEBUG_TRIS").is_some() {
+            for t in self.cdt.obtuse_triangles() {
+                let tri = self.cdt.triangle(t);
+                let k = self.cdt.obtuse_corner(t).unwrap_or(0);
+                extra.push_str(&format!(
+                    "\n   tri {t} corner {k} sup={} constrained={:?}: {:?}",
+                    superseded(&self.cdt, t),
+                    (0..3u8)
+                        .map(|i| self.cdt.is_constrained(t, i))
+                        .collect::<Vec<_>>(),
+                    tri.map(|v| self.cdt.point(v).to_f64())
+                ));
+            }
+        }
+        format!(
+            "phase={:?} steps={} steiner={} obtuse={} cost={:.1} maxbits={} last={:?}{extra}",
+            self.phase,
+            self.steps,
+            self.cdt.steiner_count(),
+            self.cdt.obtuse_count(),
+            cost_of(&self.cdt),
+            bits,
+            self.changed.first().map(|&v| self.cdt.point(v).to_string())
+        )
+    }
+
+    /// The current triangulation for drawing.
+    pub fn snapshot(&self) -> Snapshot {
+        let max = self.max_id();
+        let mut positions = vec![f64::NAN; 2 * (max + 1)];
+        let n = self.cdt.num_input();
+        let live = (0..n as VertexId).chain(self.cdt.steiner_vertices());
+        for v in live {
+            let (x, y) = self.cdt.point(v).to_f64();
+            positions[2 * v as usize] = x;
+            positions[2 * v as usize + 1] = y;
+        }
+        let mut triangles = Vec::new();
+        let mut obtuse = Vec::new();
+        let mut constrained_edges = Vec::new();
+        for t in self.cdt.region_triangles() {
+            let tri = self.cdt.triangle(t);
+            triangles.extend_from_slice(&tri);
+            obtuse.push(self.cdt.obtuse_corner(t).map(|c| c + 1).unwrap_or(0));
+            for i in 0..3u8 {
+                if self.cdt.is_constrained(t, i) {
+                    let a = tri[(i as usize + 1) % 3];
+                    let b = tri[(i as usize + 2) % 3];
+                    let neighbour_in = self
+                        .cdt
+                        .neighbor(t, i)
+                        .is_some_and(|n| self.cdt.in_region(n));
+                    // each constrained edge once: from the lower id side, or when alone
+                    if !neighbour_in || a < b {
+                        constrained_edges.push(a);
+                        constrained_edges.push(b);
+                    }
+                }
+            }
+        }
+        Snapshot {
+            positions,
+            triangles,
+            obtuse,
+            constrained_edges,
+            num_input: n as u32,
+            changed: self.changed.clone(),
+        }
+    }
+}

@@ -1,0 +1,574 @@
+//! Candidate geometry on exact points: altitude feet, circumcentres, simple rationals near a
+//! float position, the polygon-centre (fan) conditions of a Steiner point, and the 1-D feasible
+//! intervals on a segment.
+//!
+//! Candidates are only *proposals*: the search inserts each one into the exact CDT on trial
+//! and keeps it only if the exact result is good. Floats here steer the proposals; they never
+//! decide geometry.
+
+use nonobtuse_exact::{
+    AngleClass, BigRational, Orientation, Point, angle_at, number::simplest_in_closed, orient,
+    simplest_between,
+};
+use num_traits::{Signed, Zero};
+
+/// Candidates larger than this (bits of all numerators and denominators) are dropped unless
+/// nothing else is available.
+pub const MAX_CANDIDATE_BITS: u64 = 256;
+
+/// A rational from an f64 (exact value of the float); `None` for NaN/infinite.
+pub fn rat(f: f64) -> Option<BigRational> {
+    if f.is_finite() {
+        BigRational::from_float(f)
+    } else {
+        None
+    }
+}
+
+/// The simplest rational in `[v - r, v + r]` (r > 0).
+pub fn simple_near(v: f64, r: f64) -> Option<BigRational> {
+    let lo = rat(v - r)?;
+    let hi = rat(v + r)?;
+    simplest_in_closed(&lo, &hi)
+}
+
+/// The simplest point in the box of half-width `r` around `(x, y)`.
+pub fn snap(x: f64, y: f64, r: f64) -> Option<Point> {
+    if r.is_nan() || r <= 0.0 || !r.is_finite() {
+        return None;
+    }
+    Some(Point::new(simple_near(x, r)?, simple_near(y, r)?))
+}
+
+/// The foot of `p` on the segment ab when it lies strictly inside the segment.
+pub fn foot_inside(p: &Point, a: &Point, b: &Point) -> Option<Point> {
+    let t = Point::projection_parameter(p, a, b)?;
+    if t.is_positive() && t < BigRational::from_integer(1.into()) {
+        Some(Point::lerp(a, b, &t))
+    } else {
+        None
+    }
+}
+
+/// The exact circumcentre of a non-degenerate triangle.
+pub fn circumcenter(a: &Point, b: &Point, c: &Point) -> Option<Point> {
+    let bx = b.x() - a.x();
+    let by = b.y() - a.y();
+    let cx = c.x() - a.x();
+    let cy = c.y() - a.y();
+    let d = (&bx * &cy - &by * &cx) * BigRational::from_integer(2.into());
+    if d.is_zero() {
+        return None;
+    }
+    let b2 = &bx * &bx + &by * &by;
+    let c2 = &cx * &cx + &cy * &cy;
+    let ux = (&cy * &b2 - &by * &c2) / &d;
+    let uy = (&bx * &c2 - &cx * &b2) / &d;
+    Some(Point::new(a.x() + ux, a.y() + uy))
+}
+
+/// The centroid of a triangle, snapped to a simple rational strictly inside it (falls back to
+/// the exact centroid).
+pub fn inner_point(a: &Point, b: &Point, c: &Point) -> Point {
+    let (ax, ay) = a.to_f64();
+    let (bx, by) = b.to_f64();
+    let (cx, cy) = c.to_f64();
+    let gx = (ax + bx + cx) / 3.0;
+    let gy = (ay + by + cy) / 3.0;
+    let scale = [
+        Point::distance2_f64(a, b),
+        Point::distance2_f64(b, c),
+        Point::distance2_f64(c, a),
+    ]
+    .iter()
+    .fold(f64::INFINITY, |m, v| m.min(v.sqrt()));
+    for div in [20.0, 200.0, 2000.0] {
+        if let Some(p) = snap(gx, gy, scale / div)
+            && strictly_inside(&p, a, b, c)
+        {
+            return p;
+        }
+    }
+    let three = BigRational::from_integer(3.into());
+    Point::new(
+        (a.x() + b.x() + c.x()) / &three,
+        (a.y() + b.y() + c.y()) / &three,
+    )
+}
+
+/// `p` is strictly inside the triangle abc (any orientation).
+pub fn strictly_inside(p: &Point, a: &Point, b: &Point, c: &Point) -> bool {
+    let o = orient(a, b, c);
+    if o == Orientation::Collinear {
+        return false;
+    }
+    orient(a, b, p) == o && orient(b, c, p) == o && orient(c, a, p) == o
+}
+
+/// Number of edges of the CCW polygon `poly` at which the fan from `x` fails the
+/// polygon-centre conditions (a) x strictly left, (b) x in the perpendicular slab, (c) x
+/// outside the open diametral disk (algorithms.md §2.3). Zero means the fan is valid and
+/// non-obtuse.
+pub fn fan_violations(x: &Point, poly: &[Point]) -> usize {
+    let m = poly.len();
+    (0..m)
+        .filter(|&i| !fan_edge_ok(x, &poly[i], &poly[(i + 1) % m]))
+        .count()
+}
+
+/// The three conditions for one polygon edge (p, q).
+pub fn fan_edge_ok(x: &Point, p: &Point, q: &Point) -> bool {
+    orient(p, q, x) == Orientation::CounterClockwise
+        && angle_at(x, p, q) != AngleClass::Obtuse
+        && angle_at(x, q, p) != AngleClass::Obtuse
+        && angle_at(p, x, q) != AngleClass::Obtuse
+}
+
+fn sub(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    (a.0 - b.0, a.1 - b.1)
+}
+fn dot(a: (f64, f64), b: (f64, f64)) -> f64 {
+    a.0 * b.0 + a.1 * b.1
+}
+
+/// A line `n · x = c` with exact rational coefficients.
+struct Line {
+    nx: BigRational,
+    ny: BigRational,
+    c: BigRational,
+}
+
+/// The line through `p` perpendicular to `q - p` (a slab side of edge pq).
+fn perp_line(p: &Point, q: &Point) -> Line {
+    let nx = q.x() - p.x();
+    let ny = q.y() - p.y();
+    let c = &nx * p.x() + &ny * p.y();
+    Line { nx, ny, c }
+}
+
+impl Line {
+    /// The line through `at` perpendicular to `q - p`.
+    fn through_perp(at: &Point, p: &Point, q: &Point) -> Line {
+        let nx = q.x() - p.x();
+        let ny = q.y() - p.y();
+        let c = &nx * at.x() + &ny * at.y();
+        Line { nx, ny, c }
+    }
+}
+
+fn intersect(l1: &Line, l2: &Line) -> Option<Point> {
+    let det = &l1.nx * &l2.ny - &l1.ny * &l2.nx;
+    if det.is_zero() {
+        return None;
+    }
+    let x = (&l1.c * &l2.ny - &l1.ny * &l2.c) / &det;
+    let y = (&l1.nx * &l2.c - &l1.c * &l2.nx) / &det;
+    Some(Point::new(x, y))
+}
+
+/// The second intersection of the line through `p` with direction `d` and the circle with
+/// diameter `uv`, where `p` lies on that circle (so the second point is rational).
+fn second_on_circle(
+    p: &Point,
+    dx: &BigRational,
+    dy: &BigRational,
+    u: &Point,
+    v: &Point,
+) -> Option<Point> {
+    // x = p + s d; (x - u)·(x - v) = 0 with s = 0 a root: s = -((p-u)+(p-v))·d / |d|^2.
+    let d2 = dx * dx + dy * dy;
+    if d2.is_zero() {
+        return None;
+    }
+    let sx = (p.x() - u.x()) + (p.x() - v.x());
+    let sy = (p.y() - u.y()) + (p.y() - v.y());
+    let s = -(sx * dx + sy * dy) / d2;
+    if s.is_zero() {
+        return None;
+    }
+    Some(Point::new(p.x() + &s * dx, p.y() + &s * dy))
+}
+
+/// How a fan-centre candidate is constructed (exactly) from the polygon.
+#[derive(Clone, Copy)]
+enum Recipe {
+    /// Intersection of slab sides `i` and `j` (slab side `2e` passes through the start of
+    /// edge `e`, `2e + 1` through its end).
+    Lines(usize, usize),
+    /// Second intersection of slab side `l` (through vertex `v`) with the diametral circle of
+    /// the edge `(u, w)` through `v`.
+    LineCircle(usize, usize, usize, usize),
+    /// Foot of vertex `i` on the line of its two neighbours.
+    Foot(usize),
+}
+
+fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
+    let m = poly.len();
+    let mut bad = 0;
+    for i in 0..m {
+        let p = poly[i];
+        let q = poly[(i + 1) % m];
+        let e = sub(q, p);
+        let l2 = dot(e, e);
+        let t = tol * l2;
+        let cross = e.0 * (x.1 - p.1) - e.1 * (x.0 - p.0);
+        let ok = cross > t
+            && dot(sub(x, p), e) >= -t
+            && dot(sub(x, q), (-e.0, -e.1)) >= -t
+            && dot(sub(p, x), sub(q, x)) >= -t;
+        if !ok {
+            bad += 1;
+        }
+    }
+    bad
+}
+
+/// Candidates for a fan centre of the CCW polygon `poly` (algorithms.md §2.3): vertices of
+/// the arrangement of slab sides and diametral circles that have rational coordinates
+/// (pairwise intersections of slab sides, second intersections of a slab side through a
+/// vertex with a diametral circle through that vertex, feet of each vertex on the line of its
+/// neighbours), screened in floating point; the best `keep` are built exactly, each with its
+/// exact number of fan violations, together with a simple rational snapped into the middle of
+/// the best group. Sorted by (violations, bit size).
+pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
+    let m = poly.len();
+    if m < 3 {
+        return Vec::new();
+    }
+    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
+    let scale = poly_scale(poly);
+    // slab side s: through vertex sv(s), normal = direction of its edge.
+    let sv = |s: usize| {
+        if s.is_multiple_of(2) {
+            s / 2
+        } else {
+            (s / 2 + 1) % m
+        }
+    };
+    let snormal = |s: usize| {
+        let e = s / 2;
+        sub(pf[(e + 1) % m], pf[e])
+    };
+    let mut recipes: Vec<(Recipe, (f64, f64))> = Vec::new();
+    let ns = 2 * m;
+    for i in 0..ns {
+        for j in i + 1..ns {
+            let (n1, n2) = (snormal(i), snormal(j));
+            let (p1, p2) = (pf[sv(i)], pf[sv(j)]);
+            let c1 = dot(n1, p1);
+            let c2 = dot(n2, p2);
+            let det = n1.0 * n2.1 - n1.1 * n2.0;
+            if det.abs() <= 1e-12 * dot(n1, n1).sqrt() * dot(n2, n2).sqrt() {
+                continue;
+            }
+            let x = (c1 * n2.1 - n1.1 * c2) / det;
+            let y = (n1.0 * c2 - c1 * n2.0) / det;
+            recipes.push((Recipe::Lines(i, j), (x, y)));
+        }
+    }
+    for s in 0..ns {
+        let v = sv(s);
+        let n = snormal(s);
+        let d = (-n.1, n.0);
+        let d2 = dot(d, d);
+        let prev = (v + m - 1) % m;
+        let next = (v + 1) % m;
+        for (u, w) in [(prev, v), (v, next)] {
+            let sx = sub(pf[v], pf[u]);
+            let sw = sub(pf[v], pf[w]);
+            let t = -dot((sx.0 + sw.0, sx.1 + sw.1), d) / d2;
+            if t.abs() > 1e-12 {
+                recipes.push((
+                    Recipe::LineCircle(s, v, u, w),
+                    (pf[v].0 + t * d.0, pf[v].1 + t * d.1),
+                ));
+            }
+        }
+    }
+    for i in 0..m {
+        let a = pf[(i + m - 1) % m];
+        let b = pf[(i + 1) % m];
+        let e = sub(b, a);
+        let t = dot(sub(pf[i], a), e) / dot(e, e);
+        recipes.push((Recipe::Foot(i), (a.0 + t * e.0, a.1 + t * e.1)));
+    }
+    let tol = 1e-9;
+    let mut scored: Vec<(usize, usize)> = recipes
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite())
+        .map(|(k, (_, x))| (violations_f64(*x, &pf, tol), k))
+        .collect();
+    scored.sort();
+    let Some(&(best, _)) = scored.first() else {
+        return Vec::new();
+    };
+    let mut out: Vec<(usize, Point)> = Vec::new();
+    // A simple point inside the best group's cell.
+    let group: Vec<(f64, f64)> = scored
+        .iter()
+        .filter(|s| s.0 == best)
+        .map(|s| recipes[s.1].1)
+        .collect();
+    if group.len() >= 2 {
+        let k = group.len() as f64;
+        let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
+        let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
+        for div in [20.0, 500.0] {
+            if let Some(x) = snap(cx, cy, scale / div) {
+                let v = fan_violations(&x, poly);
+                if v <= best {
+                    out.push((v, x));
+                    break;
+                }
+            }
+        }
+    }
+    let exact_line = |s: usize| {
+        let e = s / 2;
+        let (p, q) = (&poly[e], &poly[(e + 1) % m]);
+        if s.is_multiple_of(2) {
+            perp_line(p, q)
+        } else {
+            Line::through_perp(q, p, q)
+        }
+    };
+    for &(_, k) in scored.iter().take(keep) {
+        let x = match recipes[k].0 {
+            Recipe::Lines(i, j) => intersect(&exact_line(i), &exact_line(j)),
+            Recipe::LineCircle(s, v, u, w) => {
+                let l = exact_line(s);
+                second_on_circle(&poly[v], &(-l.ny.clone()), &l.nx, &poly[u], &poly[w])
+            }
+            Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
+        };
+        let Some(x) = x else {
+            continue;
+        };
+        if poly.contains(&x) {
+            continue;
+        }
+        let v = fan_violations(&x, poly);
+        if x.bit_size() > 96 {
+            // Also offer a simple point close by (inside the same cell if lucky).
+            let (fx, fy) = x.to_f64();
+            if let Some(s) = snap(fx, fy, scale / 1000.0)
+                && fan_violations(&s, poly) <= v
+            {
+                out.push((v, s));
+            }
+        }
+        if x.bit_size() <= MAX_CANDIDATE_BITS {
+            out.push((v, x));
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
+    out.dedup_by(|a, b| a.1 == b.1);
+    out
+}
+
+/// The shortest edge length of a polygon (f64), a local scale for snapping.
+pub fn poly_scale(poly: &[Point]) -> f64 {
+    let m = poly.len();
+    (0..m)
+        .map(|i| Point::distance2_f64(&poly[i], &poly[(i + 1) % m]).sqrt())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Points strictly inside the segment ab at which a fan over each chain would be non-obtuse,
+/// as far as floats can tell: for every chain (a list of polygon edges (p, q) seen from the
+/// segment, oriented so the segment is on their left), x(t) = a + t (b - a) must lie in each
+/// edge's slab and outside its diametral disk. Returns simple rationals inside the feasible
+/// t-intervals plus the exact feet of the chain vertices on ab (which bound such intervals).
+pub fn segment_candidates(a: &Point, b: &Point, edges: &[(Point, Point)]) -> Vec<Point> {
+    let af = a.to_f64();
+    let bf = b.to_f64();
+    let d = sub(bf, af);
+    let d2 = dot(d, d);
+    let mut out: Vec<Point> = Vec::new();
+    if d2 <= 0.0 {
+        return out;
+    }
+    // Feasible set as a sorted list of disjoint intervals within (0, 1).
+    let mut feas: Vec<(f64, f64)> = vec![(0.0, 1.0)];
+    let clip = |feas: &mut Vec<(f64, f64)>, lo: f64, hi: f64| {
+        // keep only [lo, hi]
+        let mut next = Vec::new();
+        for &(l, h) in feas.iter() {
+            let (l2, h2) = (l.max(lo), h.min(hi));
+            if l2 <= h2 {
+                next.push((l2, h2));
+            }
+        }
+        *feas = next;
+    };
+    let cut = |feas: &mut Vec<(f64, f64)>, lo: f64, hi: f64| {
+        // remove the open interval (lo, hi)
+        let mut next = Vec::new();
+        for &(l, h) in feas.iter() {
+            if h <= lo || l >= hi {
+                next.push((l, h));
+                continue;
+            }
+            if l <= lo {
+                next.push((l, lo));
+            }
+            if h >= hi {
+                next.push((hi, h));
+            }
+        }
+        *feas = next;
+    };
+    for (p, q) in edges {
+        let pf = p.to_f64();
+        let qf = q.to_f64();
+        let e = sub(qf, pf);
+        // (x - p)·e >= 0 and (x - q)·(-e) >= 0, with x = a + t d: linear in t.
+        for (base, dir) in [(pf, e), (qf, (-e.0, -e.1))] {
+            let c0 = dot(sub(af, base), dir);
+            let c1 = dot(d, dir);
+            if c1.abs() < 1e-300 {
+                if c0 < 0.0 {
+                    feas.clear();
+                }
+            } else if c1 > 0.0 {
+                clip(&mut feas, -c0 / c1, f64::INFINITY);
+            } else {
+                clip(&mut feas, f64::NEG_INFINITY, -c0 / c1);
+            }
+        }
+        // (p - x)·(q - x) >= 0: u·v - t d·(u+v) + t² |d|² >= 0, u = p - a, v = q - a.
+        let u = sub(pf, af);
+        let v = sub(qf, af);
+        let bq = -dot(d, (u.0 + v.0, u.1 + v.1));
+        let cq = dot(u, v);
+        let disc = bq * bq - 4.0 * d2 * cq;
+        if disc > 0.0 {
+            let s = disc.sqrt();
+            cut(&mut feas, (-bq - s) / (2.0 * d2), (-bq + s) / (2.0 * d2));
+        }
+    }
+    for (lo, hi) in feas {
+        let w = hi - lo;
+        if w > 1e-9 {
+            let m = w * 0.05;
+            if let (Some(l), Some(h)) = (rat(lo + m), rat(hi - m))
+                && let Some(t) = simplest_in_closed(&l, &h)
+                && t.is_positive()
+                && t < BigRational::from_integer(1.into())
+            {
+                out.push(Point::lerp(a, b, &t));
+            }
+        }
+    }
+    for (p, q) in edges {
+        for v in [p, q] {
+            if let Some(f) = foot_inside(v, a, b) {
+                out.push(f);
+            }
+        }
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// The simplest point strictly inside segment ab (parameter in the open interval
+/// `(lo, hi)` ⊂ (0, 1)).
+pub fn simplest_on_segment(
+    a: &Point,
+    b: &Point,
+    lo: &BigRational,
+    hi: &BigRational,
+) -> Option<Point> {
+    let t = simplest_between(lo, hi)?;
+    Some(Point::lerp(a, b, &t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point::from_i64(x, y)
+    }
+
+    #[test]
+    fn circumcenter_is_equidistant() {
+        let (a, b, c) = (p(0, 0), p(7, 1), p(2, 5));
+        let o = circumcenter(&a, &b, &c).unwrap();
+        assert_eq!(Point::distance2(&o, &a), Point::distance2(&o, &b));
+        assert_eq!(Point::distance2(&o, &a), Point::distance2(&o, &c));
+        assert!(circumcenter(&p(0, 0), &p(1, 1), &p(2, 2)).is_none());
+    }
+
+    #[test]
+    fn foot_gives_right_angle() {
+        let (a, b, q) = (p(0, 0), p(10, 0), p(3, 2));
+        let f = foot_inside(&q, &a, &b).unwrap();
+        assert_eq!(angle_at(&q, &f, &a), AngleClass::Right);
+        assert!(foot_inside(&p(-3, 2), &a, &b).is_none());
+    }
+
+    #[test]
+    fn fan_conditions() {
+        // Unit square: its centre is a valid fan centre (four right isosceles triangles).
+        let sq = [p(0, 0), p(2, 0), p(2, 2), p(0, 2)];
+        assert_eq!(fan_violations(&p(1, 1), &sq), 0);
+        // A point near a corner makes obtuse angles.
+        assert!(fan_violations(&Point::new(rq(1, 10), rq(1, 10)), &sq) > 0);
+        let cands = polygon_center_candidates(&sq, 4);
+        assert_eq!(cands[0].0, 0);
+        assert_eq!(fan_violations(&cands[0].1, &sq), 0);
+    }
+
+    #[test]
+    fn obtuse_quad_gets_a_centre() {
+        // Triangle obtuse at q = (5, 1) over ab, plus the apex w below: the quad q a w b.
+        let quad = [p(5, 1), p(0, 0), p(5, -6), p(10, 0)];
+        // reorder CCW: a(0,0), w(5,-6), b(10,0), q(5,1)
+        let ccw = [
+            quad[1].clone(),
+            quad[2].clone(),
+            quad[3].clone(),
+            quad[0].clone(),
+        ];
+        let cands = polygon_center_candidates(&ccw, 8);
+        assert!(!cands.is_empty());
+        for (v, x) in &cands {
+            assert_eq!(*v, fan_violations(x, &ccw));
+        }
+    }
+
+    fn rq(n: i64, d: i64) -> BigRational {
+        BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn segment_interval_and_feet() {
+        // Segment (0,0)-(10,0); a chain above it: (10,0)->(5,5)->(0,0) seen from below... use
+        // the chain edges oriented with the segment on their left.
+        let a = p(0, 0);
+        let b = p(10, 0);
+        let edges = vec![(p(10, 0), p(5, 5)), (p(5, 5), p(0, 0))];
+        let c = segment_candidates(&a, &b, &edges);
+        // The foot of (5,5) is (5,0): a fan from it over the chain is two right isosceles
+        // triangles.
+        assert!(c.contains(&p(5, 0)));
+        let poly = [a.clone(), b.clone(), p(5, 5)];
+        let _ = poly;
+        for x in &c {
+            assert!(x.y().is_zero());
+        }
+    }
+
+    #[test]
+    fn snapping_is_simple_and_close() {
+        let s = snap(3.17, -2.73, 0.01).unwrap();
+        let (x, y) = s.to_f64();
+        assert!((x - 3.17).abs() <= 0.01 && (y + 2.73).abs() <= 0.01);
+        assert!(s.bit_size() < 30);
+        let c = inner_point(&p(0, 0), &p(9, 0), &p(0, 9));
+        assert!(strictly_inside(&c, &p(0, 0), &p(9, 0), &p(0, 9)));
+    }
+}

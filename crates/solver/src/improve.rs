@@ -1,0 +1,1068 @@
+//! Improvement moves on a non-obtuse state (algorithms.md §6.3 Phase B and C).
+//!
+//! An [`Improver`] works on a [`Cdt`] without obtuse region triangles and only ever leaves it
+//! in such a state, with fewer (or, for plateau moves, as many) Steiner points. Every move is
+//! a trial on the kernel between a checkpoint and a commit or rollback:
+//!
+//! - **remove**: delete one Steiner point;
+//! - **merge** (2 → 1) and **triple** (3 → 2): delete adjacent Steiner points, then re-solve
+//!   the hole: single points from the exact polygon-centre conditions over the hole's boundary
+//!   polygon (and over each part of it cut by a constraint), simple points on the hole's
+//!   constrained edges, and the local candidates of the obtuse triangles left;
+//! - **cluster** (Gwamegi's destroy-and-repair, §1): delete every Steiner point within
+//!   `r = sqrt(U·w)·d` of a random seed point (d = distance to its nearest Steiner
+//!   neighbour), then repair greedily with at most k − 1 insertions; `w` starts at 2, grows by
+//!   1 after a full round of failures and is reset to 2 after a success;
+//! - **relocate** (plateau, rare): move one point to another position that keeps the state
+//!   non-obtuse.
+//!
+//! Work comes in cheap deterministic units ([`Improver::step`]); a seed and a number of steps
+//! reproduce a run. [`polish`] simplifies coordinates (Phase C) and [`cdt_from_solution`] warm
+//! starts from a solution.
+
+use nonobtuse_cdt::{Cdt, Location, TriId, VertexId};
+use nonobtuse_exact::{BigRational, Point, SegmentPosition, on_segment};
+use nonobtuse_model::{Instance, Solution};
+use num_traits::{One, Signed};
+use rand_core::{RngCore, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+use crate::geom::{
+    self, MAX_CANDIDATE_BITS, circumcenter, foot_inside, polygon_center_candidates,
+    segment_candidates,
+};
+
+/// Largest cluster removed by one destroy-and-repair move.
+const MAX_CLUSTER: usize = 10;
+/// Largest cluster weight `w` (the radius factor grows like sqrt(w)).
+const MAX_WEIGHT: f64 = 40.0;
+/// Probability that a cluster move accepts an equal count (plateau walk).
+const PLATEAU_P: f64 = 0.05;
+/// Probability that a cluster-round slot tries a relocation instead.
+const RELOCATE_P: f64 = 0.05;
+/// Candidates tried per re-solve of a hole.
+const MAX_HOLE_TRIALS: usize = 48;
+/// Candidates scored per greedy repair insertion.
+const MAX_REPAIR_TRIALS: usize = 40;
+/// Obtuse triangles targeted per greedy repair insertion.
+const REPAIR_TARGETS: usize = 6;
+/// Triple tasks per sweep, as a multiple of the Steiner count.
+const TRIPLES_PER_POINT: usize = 2;
+
+/// The kinds of improvement moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum MoveKind {
+    /// Delete one Steiner point.
+    Remove,
+    /// Delete two adjacent Steiner points, insert one.
+    Merge,
+    /// Delete three connected Steiner points, insert at most two.
+    Triple,
+    /// Delete a cluster of k points, repair with at most k − 1 insertions.
+    Cluster,
+    /// Move one point (equal count).
+    Relocate,
+}
+
+impl MoveKind {
+    /// All kinds, in the order used by [`ImproveStats`].
+    pub const ALL: [MoveKind; 5] = [
+        MoveKind::Remove,
+        MoveKind::Merge,
+        MoveKind::Triple,
+        MoveKind::Cluster,
+        MoveKind::Relocate,
+    ];
+
+    /// Index into the per-kind counters.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Short lowercase name.
+    pub fn name(self) -> &'static str {
+        match self {
+            MoveKind::Remove => "remove",
+            MoveKind::Merge => "merge",
+            MoveKind::Triple => "triple",
+            MoveKind::Cluster => "cluster",
+            MoveKind::Relocate => "relocate",
+        }
+    }
+}
+
+/// What one [`Improver::step`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MoveOutcome {
+    /// A move was accepted and the Steiner count dropped by `removed`.
+    Improved {
+        /// The move.
+        kind: MoveKind,
+        /// How many points fewer.
+        removed: usize,
+    },
+    /// A move with an equal count was accepted.
+    Plateau {
+        /// The move.
+        kind: MoveKind,
+    },
+    /// The move failed; the state is unchanged.
+    Failed {
+        /// The move.
+        kind: MoveKind,
+    },
+    /// Nothing was tried (no Steiner points, or the state is not non-obtuse).
+    Idle,
+}
+
+/// Counters of an [`Improver`], indexed by [`MoveKind::index`].
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ImproveStats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Moves tried per kind.
+    pub tried: [u64; 5],
+    /// Moves accepted with fewer points per kind.
+    pub improved: [u64; 5],
+    /// Moves accepted with an equal count per kind.
+    pub plateau: [u64; 5],
+    /// Steiner points removed in total (net).
+    pub removed: u64,
+    /// Full sweeps of remove/merge/triple tasks started.
+    pub sweeps: u64,
+    /// Rounds of cluster moves started.
+    pub cluster_rounds: u64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Task {
+    Remove(VertexId),
+    Merge(VertexId, VertexId),
+    Triple(VertexId, VertexId, VertexId),
+    Cluster,
+    Relocate,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Round {
+    None,
+    Sweep,
+    Cluster,
+}
+
+/// The improvement search (see the module documentation).
+pub struct Improver {
+    rng: Pcg64Mcg,
+    queue: Vec<Task>,
+    /// Something changed since the last sweep started.
+    dirty: bool,
+    round: Round,
+    round_success: bool,
+    weight: f64,
+    stats: ImproveStats,
+}
+
+impl Improver {
+    /// A new improver with its own seeded random number generator.
+    pub fn new(seed: u64) -> Improver {
+        Improver {
+            rng: Pcg64Mcg::seed_from_u64(seed),
+            queue: Vec::new(),
+            dirty: true,
+            round: Round::None,
+            round_success: false,
+            weight: 2.0,
+            stats: ImproveStats::default(),
+        }
+    }
+
+    /// The counters so far.
+    pub fn stats(&self) -> &ImproveStats {
+        &self.stats
+    }
+
+    /// The current cluster weight `w`.
+    pub fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn rand_below(&mut self, n: usize) -> usize {
+        if n == 0 {
+            0
+        } else {
+            (self.rng.next_u64() % n as u64) as usize
+        }
+    }
+
+    fn rand_unit(&mut self) -> f64 {
+        (self.rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn shuffle<T>(&mut self, v: &mut [T]) {
+        for i in (1..v.len()).rev() {
+            let j = self.rand_below(i + 1);
+            v.swap(i, j);
+        }
+    }
+
+    /// One unit of work: one move on `cdt`. Precondition and postcondition:
+    /// `cdt.obtuse_count() == 0` (with obtuse triangles nothing is done). A failed move
+    /// leaves the state exactly as it was.
+    pub fn step(&mut self, cdt: &mut Cdt) -> MoveOutcome {
+        if cdt.obtuse_count() != 0 || cdt.steiner_count() == 0 {
+            return MoveOutcome::Idle;
+        }
+        self.stats.steps += 1;
+        if self.dirty && self.round == Round::Cluster {
+            self.queue.clear();
+        }
+        if self.queue.is_empty() {
+            self.refill(cdt);
+        }
+        let Some(task) = self.queue.pop() else {
+            return MoveOutcome::Idle;
+        };
+        let before = cdt.steiner_count();
+        let kind = match task {
+            Task::Remove(_) => MoveKind::Remove,
+            Task::Merge(..) => MoveKind::Merge,
+            Task::Triple(..) => MoveKind::Triple,
+            Task::Cluster => MoveKind::Cluster,
+            Task::Relocate => MoveKind::Relocate,
+        };
+        let accepted = match task {
+            Task::Remove(v) => live_steiner(cdt, &[v]) && self.try_remove_set(cdt, &[v], 0),
+            Task::Merge(v, u) => live_steiner(cdt, &[v, u]) && self.try_remove_set(cdt, &[v, u], 1),
+            Task::Triple(v, u, w) => {
+                live_steiner(cdt, &[v, u, w]) && self.try_remove_set(cdt, &[v, u, w], 2)
+            }
+            Task::Cluster => self.try_cluster(cdt),
+            Task::Relocate => self.try_relocate(cdt),
+        };
+        self.stats.tried[kind.index()] += 1;
+        debug_assert_eq!(cdt.obtuse_count(), 0);
+        let after = cdt.steiner_count();
+        if !accepted {
+            return MoveOutcome::Failed { kind };
+        }
+        self.dirty = true;
+        if after < before {
+            self.stats.improved[kind.index()] += 1;
+            self.stats.removed += (before - after) as u64;
+            self.weight = 2.0;
+            self.round_success = true;
+            MoveOutcome::Improved {
+                kind,
+                removed: before - after,
+            }
+        } else {
+            self.stats.plateau[kind.index()] += 1;
+            MoveOutcome::Plateau { kind }
+        }
+    }
+
+    /// Fills the task queue: a sweep of removals, merges and triples over all Steiner points
+    /// when the state changed since the last sweep, otherwise a round of cluster moves.
+    fn refill(&mut self, cdt: &Cdt) {
+        let mut s = cdt.steiner_vertices();
+        if s.is_empty() {
+            return;
+        }
+        let mut tasks: Vec<Task> = Vec::new();
+        if self.dirty {
+            self.dirty = false;
+            self.round = Round::Sweep;
+            self.stats.sweeps += 1;
+            self.shuffle(&mut s);
+            tasks.extend(s.iter().map(|&v| Task::Remove(v)));
+            let mut pairs: Vec<(VertexId, VertexId)> = Vec::new();
+            let mut triples: Vec<(VertexId, VertexId, VertexId)> = Vec::new();
+            let mut sorted = s.clone();
+            sorted.sort_unstable();
+            for &v in &sorted {
+                let nv = steiner_neighbors(cdt, v);
+                for &u in &nv {
+                    if u > v {
+                        pairs.push((v, u));
+                    }
+                }
+                // Paths u - v - w centred at v.
+                for (i, &u) in nv.iter().enumerate() {
+                    for &w in &nv[i + 1..] {
+                        let mut t = [u, v, w];
+                        t.sort_unstable();
+                        triples.push((t[0], t[1], t[2]));
+                    }
+                }
+            }
+            triples.sort_unstable();
+            triples.dedup();
+            self.shuffle(&mut pairs);
+            self.shuffle(&mut triples);
+            triples.truncate(TRIPLES_PER_POINT * s.len());
+            tasks.extend(pairs.into_iter().map(|(v, u)| Task::Merge(v, u)));
+            tasks.extend(triples.into_iter().map(|(a, b, c)| Task::Triple(a, b, c)));
+        } else {
+            if self.round == Round::Cluster && !self.round_success {
+                self.weight = (self.weight + 1.0).min(MAX_WEIGHT);
+            }
+            self.round = Round::Cluster;
+            self.round_success = false;
+            self.stats.cluster_rounds += 1;
+            for _ in 0..s.len().max(8) {
+                if self.rand_unit() < RELOCATE_P {
+                    tasks.push(Task::Relocate);
+                } else {
+                    tasks.push(Task::Cluster);
+                }
+            }
+        }
+        tasks.reverse();
+        self.queue = tasks;
+    }
+
+    /// Removes the points `vs` and re-solves with at most `budget` insertions; keeps the
+    /// result only if it is non-obtuse.
+    fn try_remove_set(&mut self, cdt: &mut Cdt, vs: &[VertexId], budget: usize) -> bool {
+        let cp = cdt.checkpoint();
+        for &v in vs {
+            if cdt.remove(v).is_err() {
+                cdt.rollback(cp);
+                return false;
+            }
+        }
+        if cdt.obtuse_count() == 0 || self.repair(cdt, &cp, budget) {
+            cdt.commit(cp);
+            true
+        } else {
+            cdt.rollback(cp);
+            false
+        }
+    }
+
+    /// After removals since `cp`: tries to reach zero obtuse triangles with at most `budget`
+    /// insertions, first as single points for the hole (exact polygon centres, points on its
+    /// constrained edges), then greedily. Returns whether it reached zero; the caller rolls
+    /// back otherwise.
+    fn repair(
+        &mut self,
+        cdt: &mut Cdt,
+        cp: &nonobtuse_cdt::Checkpoint,
+        budget: usize,
+    ) -> bool {
+        if budget == 0 {
+            return cdt.obtuse_count() == 0;
+        }
+        let hole: Vec<TriId> = cdt
+            .created_since(cp)
+            .into_iter()
+            .filter(|&t| cdt.in_region(t))
+            .collect();
+        // One point for the whole hole.
+        let mut cands = hole_candidates(cdt, &hole);
+        for t in cdt.obtuse_triangles().into_iter().take(REPAIR_TARGETS) {
+            cands.extend(local_candidates(cdt, t));
+        }
+        let cands = tidy(cands);
+        let hint = hole.first().copied();
+        let mut scored: Vec<(f64, u64, usize)> = Vec::new();
+        for (i, p) in cands.iter().enumerate().take(MAX_HOLE_TRIALS) {
+            let inner = cdt.checkpoint();
+            if insert_hint(cdt, p.clone(), hint) {
+                if cdt.obtuse_count() == 0 {
+                    cdt.commit(inner);
+                    return true;
+                }
+                if budget > 1 {
+                    scored.push((cost(cdt), p.bit_size(), i));
+                }
+            }
+            cdt.rollback(inner);
+        }
+        if budget == 1 {
+            return false;
+        }
+        // Greedy: best first insertion, then more greedy insertions.
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        let Some(&(_, _, first)) = scored.first() else {
+            return false;
+        };
+        if !insert_hint(cdt, cands[first].clone(), hint) {
+            return false;
+        }
+        let mut used = 1;
+        while cdt.obtuse_count() > 0 && used < budget {
+            if !self.greedy_insert(cdt) {
+                return false;
+            }
+            used += 1;
+        }
+        cdt.obtuse_count() == 0
+    }
+
+    /// Inserts the candidate with the lowest cost among the local candidates of a few obtuse
+    /// triangles. Returns false when nothing could be inserted.
+    fn greedy_insert(&mut self, cdt: &mut Cdt) -> bool {
+        let mut obt = cdt.obtuse_triangles();
+        let ns: Vec<TriId> = obt
+            .iter()
+            .copied()
+            .filter(|&t| !superseded(cdt, t))
+            .collect();
+        if !ns.is_empty() {
+            obt = ns;
+        }
+        self.shuffle(&mut obt);
+        obt.truncate(REPAIR_TARGETS);
+        let mut cands: Vec<(Point, TriId)> = Vec::new();
+        for &t in &obt {
+            for p in local_candidates(cdt, t) {
+                cands.push((p, t));
+            }
+        }
+        cands.sort_by(|a, b| a.0.bit_size().cmp(&b.0.bit_size()).then(a.0.cmp(&b.0)));
+        cands.dedup_by(|a, b| a.0 == b.0);
+        let mut best: Option<(f64, u64, usize)> = None;
+        for (i, (p, t)) in cands.iter().enumerate().take(MAX_REPAIR_TRIALS) {
+            let inner = cdt.checkpoint();
+            if insert_hint(cdt, p.clone(), Some(*t)) {
+                let c = cost(cdt);
+                let key = (c, p.bit_size(), i);
+                if best.is_none_or(|b| key.0 < b.0 - 1e-9) {
+                    best = Some(key);
+                }
+            }
+            cdt.rollback(inner);
+        }
+        let Some((_, _, i)) = best else {
+            return false;
+        };
+        let (p, t) = cands[i].clone();
+        insert_hint(cdt, p, Some(t))
+    }
+
+    /// Gwamegi's cluster destroy-and-repair.
+    fn try_cluster(&mut self, cdt: &mut Cdt) -> bool {
+        let s = cdt.steiner_vertices();
+        if s.len() < 2 {
+            return false;
+        }
+        let seed = s[self.rand_below(s.len())];
+        let ps = cdt.point(seed).clone();
+        let mut by_dist: Vec<(f64, VertexId)> = s
+            .iter()
+            .filter(|&&v| v != seed)
+            .map(|&v| (Point::distance2_f64(&ps, cdt.point(v)), v))
+            .collect();
+        by_dist.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let d2 = by_dist[0].0;
+        let r2 = self.rand_unit() * self.weight * d2;
+        let mut cluster: Vec<VertexId> = vec![seed];
+        for &(dist2, v) in &by_dist {
+            if cluster.len() >= MAX_CLUSTER.min(s.len()) {
+                break;
+            }
+            if dist2 <= r2 || cluster.len() < 2 {
+                cluster.push(v);
+            } else {
+                break;
+            }
+        }
+        let k = cluster.len();
+        let plateau = self.rand_unit() < PLATEAU_P;
+        let budget = if plateau { k } else { k - 1 };
+        let cp = cdt.checkpoint();
+        let mut removed = 0;
+        for &v in &cluster {
+            if cdt.remove(v).is_ok() {
+                removed += 1;
+            }
+        }
+        if removed == 0 {
+            cdt.rollback(cp);
+            return false;
+        }
+        let before = s.len();
+        let budget = budget.min(removed);
+        let ok = (cdt.obtuse_count() == 0 || self.repair(cdt, &cp, budget))
+            && (cdt.steiner_count() < before || plateau && cdt.steiner_count() == before);
+        if ok {
+            cdt.commit(cp);
+        } else {
+            cdt.rollback(cp);
+        }
+        ok
+    }
+
+    /// Moves a random Steiner point to another position (equal count).
+    fn try_relocate(&mut self, cdt: &mut Cdt) -> bool {
+        let s = cdt.steiner_vertices();
+        if s.is_empty() {
+            return false;
+        }
+        let v = s[self.rand_below(s.len())];
+        let old = cdt.point(v).clone();
+        let cp = cdt.checkpoint();
+        if cdt.remove(v).is_err() {
+            cdt.rollback(cp);
+            return false;
+        }
+        if cdt.obtuse_count() == 0 {
+            // A pure removal works: take it (fewer points).
+            cdt.commit(cp);
+            return true;
+        }
+        let hole: Vec<TriId> = cdt
+            .created_since(&cp)
+            .into_iter()
+            .filter(|&t| cdt.in_region(t))
+            .collect();
+        let mut cands = hole_candidates(cdt, &hole);
+        cands.retain(|p| *p != old);
+        let mut cands = tidy(cands);
+        self.shuffle(&mut cands);
+        let hint = hole.first().copied();
+        for p in cands.into_iter().take(MAX_HOLE_TRIALS) {
+            let inner = cdt.checkpoint();
+            if insert_hint(cdt, p, hint) && cdt.obtuse_count() == 0 {
+                cdt.commit(inner);
+                cdt.commit(cp);
+                return true;
+            }
+            cdt.rollback(inner);
+        }
+        cdt.rollback(cp);
+        false
+    }
+}
+
+fn live_steiner(cdt: &Cdt, vs: &[VertexId]) -> bool {
+    vs.iter().all(|&v| cdt.is_vertex(v) && cdt.is_steiner(v))
+}
+
+/// Steiner neighbours of `v`, ascending.
+fn steiner_neighbors(cdt: &Cdt, v: VertexId) -> Vec<VertexId> {
+    let mut out: Vec<VertexId> = cdt
+        .vertex_neighbors(v)
+        .into_iter()
+        .filter(|&u| cdt.is_steiner(u))
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// Inserts `p` (walking from `hint` when given); true if a new vertex was created.
+fn insert_hint(cdt: &mut Cdt, p: Point, hint: Option<TriId>) -> bool {
+    let r = match hint {
+        Some(t) if cdt.is_triangle(t) => cdt.insert_from(p, t),
+        _ => cdt.insert(p),
+    };
+    r.is_ok()
+}
+
+/// Construction cost without the Steiner term: `2·#non-superseded + 1.1·#obtuse`.
+fn cost(cdt: &Cdt) -> f64 {
+    let mut obt = 0usize;
+    let mut ns = 0usize;
+    for t in cdt.obtuse_iter() {
+        obt += 1;
+        if !superseded(cdt, t) {
+            ns += 1;
+        }
+    }
+    cdt.steiner_count() as f64 + 2.0 * ns as f64 + 1.1 * obt as f64
+}
+
+/// An obtuse triangle whose obtuse neighbour across an edge at its obtuse vertex faces the
+/// shared edge (fixing the neighbour splits this one too).
+fn superseded(cdt: &Cdt, t: TriId) -> bool {
+    let Some(k) = cdt.obtuse_corner(t) else {
+        return false;
+    };
+    for e in [(k + 1) % 3, (k + 2) % 3] {
+        if let Some(n) = cdt.neighbor(t, e)
+            && cdt.in_region(n)
+            && let Some(c) = cdt.obtuse_corner(n)
+            && cdt.neighbor(n, c) == Some(t)
+        {
+            return true;
+        }
+    }
+    false
+}
+
+/// Drops oversized candidates, sorts by bit size (stable, deterministic) and removes
+/// duplicates.
+fn tidy(mut cands: Vec<Point>) -> Vec<Point> {
+    cands.retain(|p| p.bit_size() <= MAX_CANDIDATE_BITS);
+    cands.sort_by(|a, b| a.bit_size().cmp(&b.bit_size()).then(a.cmp(b)));
+    cands.dedup();
+    cands
+}
+
+/// Splits a set of triangles into parts connected across unconstrained edges.
+fn components(cdt: &Cdt, tris: &[TriId]) -> Vec<Vec<TriId>> {
+    let mut sorted = tris.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    let mut seen = vec![false; sorted.len()];
+    let mut out = Vec::new();
+    for start in 0..sorted.len() {
+        if seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut comp = vec![sorted[start]];
+        let mut stack = vec![sorted[start]];
+        while let Some(t) = stack.pop() {
+            for i in 0..3u8 {
+                if cdt.is_constrained(t, i) {
+                    continue;
+                }
+                if let Some(n) = cdt.neighbor(t, i)
+                    && let Ok(j) = sorted.binary_search(&n)
+                    && !seen[j]
+                {
+                    seen[j] = true;
+                    comp.push(n);
+                    stack.push(n);
+                }
+            }
+        }
+        comp.sort_unstable();
+        out.push(comp);
+    }
+    out
+}
+
+/// The boundary of a set of triangles as one CCW vertex cycle; `None` unless it is a single
+/// simple cycle. Edges between two triangles of the set count as inner unless constrained.
+fn boundary_cycle(cdt: &Cdt, comp: &[TriId]) -> Option<Vec<VertexId>> {
+    let mut edges: Vec<(VertexId, VertexId)> = Vec::new();
+    for &t in comp {
+        for i in 0..3u8 {
+            let inner = !cdt.is_constrained(t, i)
+                && cdt
+                    .neighbor(t, i)
+                    .is_some_and(|n| comp.binary_search(&n).is_ok());
+            if !inner {
+                let [a, b] = cdt.edge(t, i);
+                edges.push((a, b));
+            }
+        }
+    }
+    edges.sort_unstable();
+    if edges.windows(2).any(|w| w[0].0 == w[1].0) {
+        return None;
+    }
+    let first = edges.first()?.0;
+    let mut cycle = vec![first];
+    let mut cur = first;
+    loop {
+        let i = edges.binary_search_by(|e| e.0.cmp(&cur)).ok()?;
+        let next = edges[i].1;
+        if next == first {
+            break;
+        }
+        if cycle.len() > edges.len() {
+            return None;
+        }
+        cycle.push(next);
+        cur = next;
+    }
+    (cycle.len() == edges.len()).then_some(cycle)
+}
+
+/// Single-point candidates for a hole (a set of region triangles): exact polygon centres of
+/// each part cut by constraints, and simple points / feet on the constrained edges of the
+/// parts (seen by the adjacent parts).
+fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::new();
+    if hole.is_empty() {
+        return out;
+    }
+    let comps = components(cdt, hole);
+    let cycles: Vec<Vec<VertexId>> = comps
+        .iter()
+        .filter_map(|c| boundary_cycle(cdt, c))
+        .collect();
+    for cyc in &cycles {
+        if cyc.len() > 40 {
+            continue;
+        }
+        let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
+        let cands = polygon_center_candidates(&poly, 10);
+        let best = cands.first().map(|c| c.0).unwrap_or(0);
+        for (v, x) in cands {
+            if v == 0 || (v == best && v <= 1) {
+                out.push(x);
+            }
+        }
+    }
+    // Constrained edges of the hole's parts.
+    let mut cons: Vec<[VertexId; 2]> = Vec::new();
+    for &t in hole {
+        for i in 0..3u8 {
+            if cdt.is_constrained(t, i) {
+                let [a, b] = cdt.edge(t, i);
+                cons.push([a.min(b), a.max(b)]);
+            }
+        }
+    }
+    cons.sort_unstable();
+    cons.dedup();
+    for [a, b] in cons {
+        let mut chain: Vec<(Point, Point)> = Vec::new();
+        for cyc in &cycles {
+            let m = cyc.len();
+            let has = (0..m).any(|i| {
+                let (p, q) = (cyc[i], cyc[(i + 1) % m]);
+                (p == a && q == b) || (p == b && q == a)
+            });
+            if !has {
+                continue;
+            }
+            for i in 0..m {
+                let (p, q) = (cyc[i], cyc[(i + 1) % m]);
+                if (p == a && q == b) || (p == b && q == a) {
+                    continue;
+                }
+                chain.push((cdt.point(p).clone(), cdt.point(q).clone()));
+            }
+        }
+        if chain.is_empty() {
+            continue;
+        }
+        out.extend(segment_candidates(cdt.point(a), cdt.point(b), &chain));
+    }
+    out
+}
+
+/// Candidates for fixing one obtuse triangle `t`: the altitude foot of the obtuse vertex,
+/// points on the long edge when it is constrained, polygon centres of `t` with its
+/// neighbours, feet on other constrained edges, the circumcentre and the midpoint.
+fn local_candidates(cdt: &Cdt, t: TriId) -> Vec<Point> {
+    let mut out = Vec::new();
+    let Some(k) = cdt.obtuse_corner(t) else {
+        return out;
+    };
+    let tri = cdt.triangle(t);
+    let ku = k as usize;
+    let q = cdt.point(tri[ku]);
+    let a = cdt.point(tri[(ku + 1) % 3]);
+    let b = cdt.point(tri[(ku + 2) % 3]);
+    if let Some(f) = foot_inside(q, a, b) {
+        out.push(f);
+    }
+    let across = cdt.neighbor(t, k).filter(|&n| cdt.in_region(n));
+    if cdt.is_constrained(t, k) {
+        let mut chain = vec![(b.clone(), q.clone()), (q.clone(), a.clone())];
+        if let Some(n) = across
+            && let Some(j) = (0..3u8).find(|&j| cdt.neighbor(n, j) == Some(t))
+        {
+            let nt = cdt.triangle(n);
+            let ju = j as usize;
+            let (r, u, w) = (
+                cdt.point(nt[ju]),
+                cdt.point(nt[(ju + 1) % 3]),
+                cdt.point(nt[(ju + 2) % 3]),
+            );
+            chain.push((w.clone(), r.clone()));
+            chain.push((r.clone(), u.clone()));
+        }
+        out.extend(segment_candidates(a, b, &chain));
+    } else if let Some(n) = across {
+        let mut quad = vec![t, n];
+        quad.sort_unstable();
+        let mut hex = quad.clone();
+        for tt in [t, n] {
+            for i in 0..3u8 {
+                if !cdt.is_constrained(tt, i)
+                    && let Some(m) = cdt.neighbor(tt, i)
+                    && cdt.in_region(m)
+                    && !hex.contains(&m)
+                {
+                    hex.push(m);
+                }
+            }
+        }
+        hex.sort_unstable();
+        for set in [&quad, &hex] {
+            if let Some(cyc) = boundary_cycle(cdt, set) {
+                let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
+                for (v, x) in polygon_center_candidates(&poly, 6) {
+                    if v <= 1 {
+                        out.push(x);
+                    }
+                }
+            }
+        }
+    }
+    for e in 0..3u8 {
+        if e != k && cdt.is_constrained(t, e) {
+            let eu = e as usize;
+            if let Some(f) = foot_inside(
+                cdt.point(tri[eu]),
+                cdt.point(tri[(eu + 1) % 3]),
+                cdt.point(tri[(eu + 2) % 3]),
+            ) {
+                out.push(f);
+            }
+        }
+    }
+    if let Some(c) = circumcenter(q, a, b) {
+        if c.bit_size() <= 64 {
+            out.push(c);
+        } else {
+            let (x, y) = c.to_f64();
+            let r = Point::distance2_f64(&c, q).sqrt();
+            if let Some(s) = geom::snap(x, y, r / 64.0) {
+                out.push(s);
+            }
+        }
+    }
+    out.push(Point::midpoint(a, b));
+    out.push(geom::inner_point(q, a, b));
+    out
+}
+
+// ------------------------------------------------------------------ warm start and export
+
+/// The CDT of `instance` with the Steiner points of `solution` inserted (a non-obtuse
+/// solution is the CDT of its points up to cocircular ties, so its edges are not needed; the
+/// kernel's tie rule picks the non-obtuse diagonal). Errors name what is wrong and where:
+/// a different instance uid, edge indices out of range, Steiner points outside the region or
+/// on an existing point. The result may still have obtuse triangles if the solution had.
+pub fn cdt_from_solution(instance: &Instance, solution: &Solution) -> Result<Cdt, String> {
+    if solution.instance_uid != instance.uid {
+        return Err(format!(
+            "solution is for instance '{}', not '{}'",
+            solution.instance_uid, instance.uid
+        ));
+    }
+    let total = instance.points.len() + solution.steiner.len();
+    for (k, e) in solution.edges.iter().enumerate() {
+        for &i in e {
+            if i >= total {
+                return Err(format!(
+                    "edge {k} [{}, {}] names point {i}, but there are only {total} points \
+                     ({} input + {} Steiner)",
+                    e[0],
+                    e[1],
+                    instance.points.len(),
+                    solution.steiner.len()
+                ));
+            }
+        }
+    }
+    let mut cdt = Cdt::new(
+        instance.points.clone(),
+        &instance.boundary,
+        &instance.constraints,
+    )
+    .map_err(|e| format!("could not triangulate instance '{}': {e}", instance.uid))?;
+    for (k, p) in solution.steiner.iter().enumerate() {
+        if let Location::Outside = cdt.locate(p) {
+            return Err(format!(
+                "Steiner point {k} at ({}, {}) lies outside the region",
+                nonobtuse_exact::format_rational(p.x()),
+                nonobtuse_exact::format_rational(p.y())
+            ));
+        }
+        if let Err(e) = cdt.insert(p.clone()) {
+            return Err(format!(
+                "Steiner point {k} at ({}, {}) cannot be inserted: {e}",
+                nonobtuse_exact::format_rational(p.x()),
+                nonobtuse_exact::format_rational(p.y())
+            ));
+        }
+    }
+    Ok(cdt)
+}
+
+/// The state as a solution of instance `uid` (Steiner points in ascending vertex id order,
+/// edges of all region triangles).
+pub fn solution_from_cdt(cdt: &Cdt, uid: &str) -> Solution {
+    let n = cdt.num_input();
+    let steiner = cdt.steiner_vertices();
+    let mut index = vec![usize::MAX; cdt.max_vertex_id().max(n)];
+    for (i, slot) in index.iter_mut().enumerate().take(n) {
+        *slot = i;
+    }
+    for (k, &v) in steiner.iter().enumerate() {
+        index[v as usize] = n + k;
+    }
+    let edges = cdt
+        .region_edges()
+        .into_iter()
+        .map(|[a, b]| [index[a as usize], index[b as usize]])
+        .collect();
+    Solution {
+        instance_uid: uid.to_string(),
+        steiner: steiner.iter().map(|&v| cdt.point(v).clone()).collect(),
+        edges,
+        meta: serde_json::Map::new(),
+    }
+}
+
+// ------------------------------------------------------------------ polish (Phase C)
+
+/// If `v` lies inside a boundary/constraint segment: that segment's endpoints and the
+/// nearest vertices on it on either side.
+fn segment_of(cdt: &Cdt, v: VertexId) -> Option<([VertexId; 2], [VertexId; 2])> {
+    let mut ends: Vec<VertexId> = Vec::new();
+    let mut whole: Option<[VertexId; 2]> = None;
+    for t in cdt.vertex_triangles(v) {
+        let tri = cdt.triangle(t);
+        let k = (0..3).find(|&j| tri[j] == v)?;
+        // The two edges at v: opposite (k+1) and (k+2).
+        for e in [(k + 1) % 3, (k + 2) % 3] {
+            if cdt.is_constrained(t, e as u8) {
+                let other = tri[3 - k - e];
+                if !ends.contains(&other) {
+                    ends.push(other);
+                }
+                if whole.is_none() {
+                    whole = cdt.segment_endpoints(t, e as u8);
+                }
+            }
+        }
+    }
+    if ends.len() != 2 {
+        return None;
+    }
+    Some((whole?, [ends[0], ends[1]]))
+}
+
+/// Simpler positions for Steiner point `v`, simplest first.
+fn simpler_positions(cdt: &Cdt, v: VertexId) -> Vec<Point> {
+    let p = cdt.point(v);
+    let mut out: Vec<Point> = Vec::new();
+    if let Some(([a, b], [u, w])) = segment_of(cdt, v) {
+        let (pa, pb) = (cdt.point(a), cdt.point(b));
+        let (Some(t0), Some(tu), Some(tw)) = (
+            Point::projection_parameter(p, pa, pb),
+            Point::projection_parameter(cdt.point(u), pa, pb),
+            Point::projection_parameter(cdt.point(w), pa, pb),
+        ) else {
+            return out;
+        };
+        let (lo, hi) = if tu < tw { (tu, tw) } else { (tw, tu) };
+        if let Some(x) = geom::simplest_on_segment(pa, pb, &lo, &hi) {
+            out.push(x);
+        }
+        // Narrowing windows around the current parameter.
+        let span = &hi - &lo;
+        let mut frac = BigRational::new(1.into(), 4.into());
+        for _ in 0..12 {
+            let half = &span * &frac;
+            let l = (&t0 - &half).max(lo.clone());
+            let h = (&t0 + &half).min(hi.clone());
+            if let Some(t) = nonobtuse_exact::simplest_between(&l, &h)
+                && t.is_positive()
+                && t < BigRational::one()
+            {
+                let x = Point::lerp(pa, pb, &t);
+                if on_segment(&x, pa, pb) == SegmentPosition::Interior {
+                    out.push(x);
+                }
+            }
+            frac /= BigRational::from_integer(8.into());
+        }
+    } else {
+        let (x, y) = p.to_f64();
+        let scale = cdt
+            .vertex_neighbors(v)
+            .into_iter()
+            .map(|u| Point::distance2_f64(p, cdt.point(u)).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        if !scale.is_finite() || scale <= 0.0 {
+            return out;
+        }
+        let mut r = scale / 4.0;
+        for _ in 0..14 {
+            if let Some(s) = geom::snap(x, y, r) {
+                out.push(s);
+            }
+            r /= 4.0;
+        }
+    }
+    let size = p.bit_size();
+    out.retain(|x| x.bit_size() < size && x != p);
+    out.sort_by(|a, b| a.bit_size().cmp(&b.bit_size()).then(a.cmp(b)));
+    out.dedup();
+    out
+}
+
+/// Coordinate polish: moves each Steiner point to a simpler rational (fewer bits) that
+/// keeps the state non-obtuse with the same number of points; a point on a segment stays on
+/// that segment. Does nothing if the state has obtuse triangles. Returns the number of
+/// points simplified.
+pub fn polish(cdt: &mut Cdt) -> usize {
+    if cdt.obtuse_count() != 0 {
+        return 0;
+    }
+    let mut moved = 0;
+    let mut order: Vec<(VertexId, Point)> = cdt
+        .steiner_vertices()
+        .into_iter()
+        .map(|v| (v, cdt.point(v).clone()))
+        .collect();
+    // Largest first: they gain most.
+    order.sort_by(|a, b| b.1.bit_size().cmp(&a.1.bit_size()).then(a.0.cmp(&b.0)));
+    for (v, p0) in order {
+        // The id may have been reused by an earlier move; find the point again.
+        let v = if cdt.is_vertex(v) && *cdt.point(v) == p0 {
+            v
+        } else {
+            match cdt.locate(&p0) {
+                Location::Vertex(u) if cdt.is_steiner(u) => u,
+                _ => continue,
+            }
+        };
+        if cdt.point(v).is_integral() && cdt.point(v).bit_size() <= 24 {
+            continue;
+        }
+        let cands = simpler_positions(cdt, v);
+        let count = cdt.steiner_count();
+        let hint = cdt.vertex_triangle(v);
+        for x in cands {
+            let cp = cdt.checkpoint();
+            if cdt.remove(v).is_ok()
+                && insert_hint(cdt, x, hint.filter(|&t| cdt.is_triangle(t)))
+                && cdt.obtuse_count() == 0
+                && cdt.steiner_count() == count
+            {
+                cdt.commit(cp);
+                moved += 1;
+                break;
+            }
+            cdt.rollback(cp);
+        }
+    }
+    moved
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boundary_cycle_of_two_triangles() {
+        let pts = vec![
+            Point::from_i64(0, 0),
+            Point::from_i64(4, 0),
+            Point::from_i64(4, 4),
+            Point::from_i64(0, 4),
+        ];
+        let cdt = Cdt::new(pts, &[0, 1, 2, 3], &[]).unwrap();
+        let tris = cdt.region_triangles();
+        let cyc = boundary_cycle(&cdt, &tris).unwrap();
+        assert_eq!(cyc.len(), 4);
+        let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
+        assert!(nonobtuse_exact::polygon_area2(&poly).is_positive());
+        let c = hole_candidates(&cdt, &tris);
+        assert!(c.contains(&Point::from_i64(2, 2)));
+    }
+}

@@ -1,0 +1,196 @@
+//! End-to-end: the solver reaches a non-obtuse triangulation that the independent verifier
+//! accepts, on small challenge instances of every type and on hand-made degenerate inputs.
+
+use std::path::PathBuf;
+
+use nonobtuse_exact::{BigInt, Point};
+use nonobtuse_model::{Instance, Solution, parse_instance, solution_to_json};
+use nonobtuse_solver::{Phase, Session, SolverOptions};
+
+fn challenge(uid: &str) -> Instance {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/instances/challenge")
+        .join(format!("{uid}.instance.json"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    parse_instance(&text).unwrap()
+}
+
+/// Runs construction to the end plus a bounded amount of improvement.
+fn solve(instance: &Instance, seed: u64, max_steps: u64) -> (Session, Solution) {
+    let options = SolverOptions {
+        seed,
+        time_limit_ms: f64::INFINITY,
+        max_steps: Some(max_steps),
+    };
+    let mut s = Session::new(instance, options).unwrap();
+    loop {
+        let p = s.step_units(50);
+        if p.done || p.phase != Phase::Construct && p.steps > 400 {
+            break;
+        }
+    }
+    let sol = s.best_solution().expect("a solution");
+    (s, sol)
+}
+
+fn assert_non_obtuse(instance: &Instance, sol: &Solution) {
+    let report = nonobtuse_verify::verify(instance, sol);
+    assert!(
+        report.non_obtuse(),
+        "{}: valid={} obtuse={} errors={:?}",
+        instance.uid,
+        report.valid,
+        report.obtuse_triangles,
+        report
+            .errors
+            .iter()
+            .map(|e| e.message.clone())
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(report.steiner_points, sol.steiner.len());
+}
+
+#[test]
+fn small_challenge_instances_of_every_type() {
+    for uid in [
+        "point-set_10_c04b0024",
+        "point-set_20_0c4009d9",
+        "ortho_10_d2723dcc",
+        "ortho_20_5a9e8244",
+        "simple-polygon_10_272aa6ea",
+        "simple-polygon_20_0dda68ed",
+        "simple-polygon-exterior_10_310dc6c7",
+        "simple-polygon-exterior_20_2a7302a0",
+        "simple-polygon-exterior-20_10_15783346",
+        "simple-polygon-exterior-20_40_317d3f6d",
+    ] {
+        let inst = challenge(uid);
+        let (s, sol) = solve(&inst, 1, 20_000);
+        assert_non_obtuse(&inst, &sol);
+        let p = s.progress();
+        assert_eq!(p.best_steiner, Some(sol.steiner.len()), "{uid}");
+        assert!(p.first_feasible_ms.is_some());
+        assert_eq!(sol.meta["seed"], serde_json::json!(1));
+        assert!(
+            sol.meta["solver"]
+                .as_str()
+                .unwrap()
+                .starts_with("nonobtuse ")
+        );
+    }
+}
+
+fn inst(uid: &str, pts: &[(i64, i64)], boundary: &[usize], constraints: &[[usize; 2]]) -> Instance {
+    Instance {
+        uid: uid.to_string(),
+        points: pts.iter().map(|&(x, y)| Point::from_i64(x, y)).collect(),
+        boundary: boundary.to_vec(),
+        constraints: constraints.to_vec(),
+        warnings: Vec::new(),
+    }
+}
+
+#[test]
+fn collinear_boundary_vertices() {
+    // A 12 x 4 rectangle whose long sides pass through extra boundary vertices.
+    let i = inst(
+        "collinear",
+        &[(0, 0), (5, 0), (12, 0), (12, 4), (7, 4), (3, 4), (0, 4)],
+        &[0, 1, 2, 3, 4, 5, 6],
+        &[],
+    );
+    let (_, sol) = solve(&i, 0, 20_000);
+    assert_non_obtuse(&i, &sol);
+}
+
+#[test]
+fn input_points_inside_boundary_edges() {
+    // Points 4 and 5 lie inside boundary edges but are not on the boundary cycle.
+    let i = inst(
+        "on-edge",
+        &[(0, 0), (20, 0), (20, 10), (0, 10), (7, 0), (20, 3), (9, 5)],
+        &[0, 1, 2, 3],
+        &[],
+    );
+    let (_, sol) = solve(&i, 0, 20_000);
+    assert_non_obtuse(&i, &sol);
+}
+
+#[test]
+fn lattice_instance() {
+    let mut pts = Vec::new();
+    for y in 0..4 {
+        for x in 0..5 {
+            pts.push((3 * x, 2 * y));
+        }
+    }
+    // boundary: bottom row left to right, right column up, top row right to left, left down
+    let id = |x: usize, y: usize| y * 5 + x;
+    let mut b = Vec::new();
+    for x in 0..5 {
+        b.push(id(x, 0));
+    }
+    for y in 1..4 {
+        b.push(id(4, y));
+    }
+    for x in (0..4).rev() {
+        b.push(id(x, 3));
+    }
+    for y in (1..3).rev() {
+        b.push(id(0, y));
+    }
+    let i = inst("lattice", &pts, &b, &[[id(1, 1), id(3, 2)]]);
+    let (_, sol) = solve(&i, 0, 20_000);
+    assert_non_obtuse(&i, &sol);
+}
+
+#[test]
+fn thin_sliver_polygon() {
+    let i = inst(
+        "sliver",
+        &[(0, 0), (400, 3), (800, 0), (800, 7), (0, 5)],
+        &[0, 1, 2, 3, 4],
+        &[],
+    );
+    let (_, sol) = solve(&i, 0, 50_000);
+    assert_non_obtuse(&i, &sol);
+}
+
+#[test]
+fn coordinates_near_2_pow_31() {
+    let m = (1i64 << 31) - 1;
+    let i = inst(
+        "huge",
+        &[
+            (-m, -m),
+            (m, -m + 12345),
+            (m - 7, m),
+            (-m + 3, m - 99),
+            (1000, -77),
+        ],
+        &[0, 1, 2, 3],
+        &[],
+    );
+    let (_, sol) = solve(&i, 0, 20_000);
+    assert_non_obtuse(&i, &sol);
+    let big = BigInt::from(m);
+    assert!(i.points.iter().any(|p| p.x().numer() == &big));
+}
+
+#[test]
+fn same_seed_same_budget_same_solution() {
+    let inst = challenge("simple-polygon-exterior-20_10_15783346");
+    let run = |seed: u64| {
+        let options = SolverOptions {
+            seed,
+            time_limit_ms: f64::INFINITY,
+            max_steps: Some(150),
+        };
+        let mut s = Session::new(&inst, options).unwrap();
+        s.step_units(1000);
+        solution_to_json(&s.best_solution().unwrap())
+    };
+    let a = run(7);
+    assert_eq!(a, run(7));
+    assert!(a.contains("\"seed\":7") || !a.contains("meta"));
+}
