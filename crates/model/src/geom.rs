@@ -4,6 +4,8 @@
 //! approximations of rational coordinates are rounded: a pair that is *not* reported provably
 //! does not meet, and every reported pair is then decided with exact predicates.
 
+use std::ops::ControlFlow;
+
 use nonobtuse_exact::{Orientation, Point, PolygonPosition, SegmentPosition, on_segment, orient};
 
 /// An axis-aligned box `[min_x, max_x] × [min_y, max_y]` in f64 that contains the exact object.
@@ -73,48 +75,90 @@ impl Aabb {
 /// A sweep over x (sort by `min_x`, keep the boxes still open) instead of all pairs: a
 /// triangulation's edges are short, so few boxes are open at any x.
 pub fn overlapping_pairs(boxes: &[Aabb]) -> Vec<(usize, usize)> {
-    let mut order: Vec<usize> = (0..boxes.len()).collect();
-    order.sort_by(|&i, &j| boxes[i].min_x.total_cmp(&boxes[j].min_x).then(i.cmp(&j)));
-    let mut active: Vec<usize> = Vec::new();
     let mut out = Vec::new();
-    for &i in &order {
-        let b = &boxes[i];
-        active.retain(|&j| boxes[j].max_x >= b.min_x);
-        for &j in &active {
-            if boxes[j].overlaps(b) {
-                out.push((i.min(j), i.max(j)));
-            }
-        }
-        active.push(i);
-    }
+    for_each_overlapping_pair(boxes, |i, j| {
+        out.push((i, j));
+        ControlFlow::Continue(())
+    });
     out.sort_unstable();
     out
 }
 
+/// Calls `visit(i, j)` (with `i < j`) for every pair of overlapping boxes, in a deterministic
+/// order, until it returns `Break`. Uses no memory per pair, so callers can cap the work on
+/// pathological input.
+pub fn for_each_overlapping_pair(
+    boxes: &[Aabb],
+    mut visit: impl FnMut(usize, usize) -> ControlFlow<()>,
+) {
+    let mut order: Vec<usize> = (0..boxes.len()).collect();
+    order.sort_by(|&i, &j| boxes[i].min_x.total_cmp(&boxes[j].min_x).then(i.cmp(&j)));
+    let mut active: Vec<usize> = Vec::new();
+    for &i in &order {
+        let b = &boxes[i];
+        let mut k = 0;
+        while k < active.len() {
+            let j = active[k];
+            if boxes[j].max_x < b.min_x {
+                active.swap_remove(k);
+                continue;
+            }
+            if boxes[j].overlaps(b) && visit(i.min(j), i.max(j)).is_break() {
+                return;
+            }
+            k += 1;
+        }
+        active.push(i);
+    }
+}
+
 /// All pairs `(i, j)` with `a[i]` overlapping `b[j]`, in ascending order.
 pub fn overlapping_pairs_between(a: &[Aabb], b: &[Aabb]) -> Vec<(usize, usize)> {
-    // Items tagged by set: (box, set, index).
+    let mut out = Vec::new();
+    for_each_overlapping_pair_between(a, b, |i, j| {
+        out.push((i, j));
+        ControlFlow::Continue(())
+    });
+    out.sort_unstable();
+    out
+}
+
+/// Calls `visit(i, j)` for every `a[i]` overlapping `b[j]`, in a deterministic order, until it
+/// returns `Break`.
+pub fn for_each_overlapping_pair_between(
+    a: &[Aabb],
+    b: &[Aabb],
+    mut visit: impl FnMut(usize, usize) -> ControlFlow<()>,
+) {
+    // Items tagged by set: (set, index).
     let mut order: Vec<(usize, usize)> = (0..a.len()).map(|i| (0, i)).collect();
     order.extend((0..b.len()).map(|j| (1, j)));
     let get = |&(s, i): &(usize, usize)| if s == 0 { &a[i] } else { &b[i] };
     order.sort_by(|p, q| get(p).min_x.total_cmp(&get(q).min_x).then(p.cmp(q)));
     let mut active: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
-    let mut out = Vec::new();
     for item in &order {
         let (s, i) = *item;
         let bx = get(item);
         let other = 1 - s;
         let set_other = if other == 0 { a } else { b };
-        active[other].retain(|&j| set_other[j].max_x >= bx.min_x);
-        for &j in &active[other] {
-            if set_other[j].overlaps(bx) {
-                out.push(if s == 0 { (i, j) } else { (j, i) });
+        let list = &mut active[other];
+        let mut k = 0;
+        while k < list.len() {
+            let j = list[k];
+            if set_other[j].max_x < bx.min_x {
+                list.swap_remove(k);
+                continue;
             }
+            if set_other[j].overlaps(bx) {
+                let (x, y) = if s == 0 { (i, j) } else { (j, i) };
+                if visit(x, y).is_break() {
+                    return;
+                }
+            }
+            k += 1;
         }
         active[s].push(i);
     }
-    out.sort_unstable();
-    out
 }
 
 /// A simple polygon prepared for many exact point-location queries.

@@ -9,7 +9,9 @@
 use nonobtuse_exact::{
     Point, SegmentIntersection, SegmentPosition, on_segment, segment_intersection,
 };
-use nonobtuse_model::geom::{Aabb, overlapping_pairs, overlapping_pairs_between};
+use std::ops::ControlFlow;
+
+use nonobtuse_model::geom::{Aabb, for_each_overlapping_pair, for_each_overlapping_pair_between};
 use nonobtuse_model::{Instance, Solution};
 
 use crate::report::{Issue, IssueKind, issue};
@@ -159,7 +161,7 @@ pub(crate) fn build(inst: &Instance, sol: &Solution, errors: &mut Vec<Issue>) ->
         .map(|p| Aabb::of_segment(&pts[p.a], &pts[p.b]))
         .collect();
     let mut inner: Vec<Vec<usize>> = vec![Vec::new(); pieces.len()];
-    for (pi, vi) in overlapping_pairs_between(&pboxes, &vboxes) {
+    for_each_overlapping_pair_between(&pboxes, &vboxes, |pi, vi| {
         let (p, w) = (&pieces[pi], verts[vi]);
         if w != p.a
             && w != p.b
@@ -167,7 +169,8 @@ pub(crate) fn build(inst: &Instance, sol: &Solution, errors: &mut Vec<Issue>) ->
         {
             inner[pi].push(w);
         }
-    }
+        ControlFlow::Continue(())
+    });
 
     // Segments split at their inner points; `on_chain[v]` lists the segments through v.
     let mut raw: Vec<Raw> = Vec::new();
@@ -348,11 +351,11 @@ fn report_crossings(
         .map(|e| Aabb::of_segment(&pts[e.from], &pts[e.to]))
         .collect();
     let mut found = Vec::new();
-    for (i, j) in overlapping_pairs(&boxes) {
+    for_each_overlapping_pair(&boxes, |i, j| {
         let (e, f) = (&edges[i], &edges[j]);
         let ([eu, ev], [fu, fv]) = ([e.key().0, e.key().1], [f.key().0, f.key().1]);
         if eu == fu || eu == fv || ev == fu || ev == fv {
-            continue;
+            return ControlFlow::Continue(());
         }
         if let SegmentIntersection::Proper(at) =
             segment_intersection(&pts[eu], &pts[ev], &pts[fu], &pts[fv])
@@ -380,7 +383,19 @@ fn report_crossings(
             };
             errors.push(issue(kind, message).edges([[eu, ev], [fu, fv]]).at(&at));
             found.push((i, j, at));
+            if found.len() >= MAX_CROSSINGS {
+                errors.push(issue(
+                    IssueKind::Crossing,
+                    format!("more crossings not listed (stopped after {MAX_CROSSINGS})"),
+                ));
+                return ControlFlow::Break(());
+            }
         }
-    }
+        ControlFlow::Continue(())
+    });
     found
 }
+
+/// Crossings listed (and split) at most; past this the solution is hopeless anyway, and
+/// stopping bounds the time spent on adversarial files.
+const MAX_CROSSINGS: usize = 10_000;
