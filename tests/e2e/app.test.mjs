@@ -1,0 +1,332 @@
+// End-to-end tests of the built app (dist/) in headless Debian Chromium, served by `vite preview`
+// on a free 127.0.0.1 port. Run after `npm run build`:  node --test tests/e2e/
+// Env: CHROMIUM_PATH (default /usr/bin/chromium), NONOBTUSE_CLI (native verifier binary),
+//      E2E_SERVER=dev to test the Vite dev server instead of the build.
+
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { createServer as netServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { strFromU8, strToU8, unzipSync, zipSync } from 'fflate';
+import { chromium } from 'playwright-core';
+import { createServer, preview } from 'vite';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const FIX = join(ROOT, 'tests/web-fixtures');
+const OUT = join(ROOT, 'test-results');
+const CHALLENGE = [
+  'ortho_10_d2723dcc.instance.json',
+  'point-set_10_c04b0024.instance.json',
+  'simple-polygon-exterior_10_310dc6c7.instance.json',
+];
+
+mkdirSync(OUT, { recursive: true });
+const scratch = mkdtempSync(join(tmpdir(), 'nonobtuse-e2e-'));
+
+function fixture(name) {
+  return readFileSync(join(FIX, name), 'utf8');
+}
+
+async function freePort() {
+  return new Promise((res, rej) => {
+    const s = netServer();
+    s.unref();
+    s.on('error', rej);
+    s.listen(0, '127.0.0.1', () => {
+      const addr = s.address();
+      s.close(() => res(addr.port));
+    });
+  });
+}
+
+/** Path of the native verifier, or undefined (then the CLI checks are skipped with a note). */
+function cliPath() {
+  const candidates = [
+    process.env.NONOBTUSE_CLI,
+    join(ROOT, 'target/release/nonobtuse'),
+    join(ROOT, 'target/debug/nonobtuse'),
+  ].filter(Boolean);
+  return candidates.find((p) => existsSync(p));
+}
+
+/** Runs the native exact verifier on a downloaded solution; it must exit 0. */
+function cliVerify(instanceFile, solutionFile) {
+  const cli = cliPath();
+  assert.ok(cli, 'native verifier not found: build it (cargo build -p nonobtuse-cli) or set NONOBTUSE_CLI');
+  try {
+    return execFileSync(cli, ['verify', instanceFile, solutionFile], { encoding: 'utf8', stdio: 'pipe' });
+  } catch (err) {
+    assert.fail(`CLI verifier rejected ${solutionFile}: exit ${err.status}\n${err.stdout}\n${err.stderr}`);
+  }
+}
+
+let server;
+let baseUrl;
+let browser;
+let page;
+const problems = [];
+const foreign = [];
+
+async function startServer() {
+  const port = await freePort();
+  const configFile = join(ROOT, 'vite.config.ts');
+  const root = join(ROOT, 'web');
+  if (process.env.E2E_SERVER === 'dev') {
+    const s = await createServer({ configFile, root, logLevel: 'warn', server: { port, strictPort: true, host: '127.0.0.1' } });
+    await s.listen();
+    return { url: `http://127.0.0.1:${port}/`, close: () => s.close() };
+  }
+  assert.ok(existsSync(join(ROOT, 'dist/index.html')), 'dist/ is missing: run `npm run build` first');
+  const s = await preview({ configFile, root, logLevel: 'warn', preview: { port, strictPort: true, host: '127.0.0.1' } });
+  return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => s.httpServer.close(() => r())) };
+}
+
+/** Drops files on the page through a DataTransfer built in the page (like a real drag & drop). */
+async function dropFiles(files) {
+  const payload = files.map((f) => ({
+    name: f.name,
+    b64: Buffer.from(typeof f.data === 'string' ? strToU8(f.data) : f.data).toString('base64'),
+  }));
+  const dt = await page.evaluateHandle((list) => {
+    const dt = new DataTransfer();
+    for (const f of list) {
+      const bin = atob(f.b64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      dt.items.add(new File([bytes], f.name));
+    }
+    return dt;
+  }, payload);
+  await page.dispatchEvent('#drop', 'dragenter', { dataTransfer: dt });
+  await page.dispatchEvent('#drop', 'dragover', { dataTransfer: dt });
+  await page.dispatchEvent('#drop', 'drop', { dataTransfer: dt });
+}
+
+async function selectInstance(uid) {
+  await page.click(`#instances li[data-uid="${uid}"]`);
+  await page.waitForFunction((u) => document.getElementById('canvas')?.dataset.uid === u, uid);
+}
+
+async function messages() {
+  return page.$$eval('#messages li', (lis) => lis.map((li) => li.textContent ?? ''));
+}
+
+/** Fraction of canvas pixels that are not white: the drawing has ink. */
+async function inkFraction() {
+  return page.evaluate(() => {
+    const c = document.getElementById('canvas');
+    const probe = document.createElement('canvas');
+    probe.width = c.width;
+    probe.height = c.height;
+    const ctx = probe.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
+    let ink = 0;
+    for (let i = 0; i < d.length; i += 16) if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) ink++;
+    return ink / (d.length / 16);
+  });
+}
+
+before(async () => {
+  server = await startServer();
+  baseUrl = server.url;
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
+    headless: true,
+    args: [
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-dev-shm-usage',
+      '--disable-quic',
+      '--no-first-run',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+    ],
+  });
+  const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1400, height: 860 } });
+  page = await context.newPage();
+  const origin = new URL(baseUrl).origin;
+  // Registered before navigating, so nothing loaded at start-up is missed.
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') problems.push(`console error: ${msg.text()}`);
+  });
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  context.on('request', (req) => {
+    const url = req.url();
+    if (url.startsWith('data:') || url.startsWith('blob:')) return;
+    if (new URL(url).origin !== origin) foreign.push(url);
+  });
+  context.on('response', (res) => {
+    if (res.status() >= 400) problems.push(`HTTP ${res.status()} for ${res.url()}`);
+  });
+  const wasm = page.waitForResponse((r) => r.url().endsWith('.wasm'));
+  await page.goto(baseUrl);
+  const wasmRes = await wasm;
+  assert.equal(wasmRes.headers()['content-type'], 'application/wasm');
+  await page.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+describe('nonobtuse web app', () => {
+  test('starts with the engine loaded and an empty view', async () => {
+    assert.match(await page.textContent('#engine'), /^nonobtuse /);
+    assert.equal(await page.isVisible('#placeholder'), true);
+    const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
+    assert.match(csp, /default-src 'self'/);
+  });
+
+  test('a hand-made valid solution is verified and drawn over its instance (file picker)', async () => {
+    await page.setInputFiles('#file-input', [
+      join(FIX, 'tiny_square_4.instance.json'),
+      join(FIX, 'tiny_square_4.solution.json'),
+    ]);
+    await page.waitForSelector('#verdict[data-state="verified"]');
+    const verdict = await page.textContent('#verdict');
+    assert.match(verdict, /0 obtuse · 1 Steiner/);
+    assert.match(verdict, /4 triangles/);
+    assert.equal(await page.$$eval('#issues li', (l) => l.length), 0);
+    assert.ok((await inkFraction()) > 0.001, 'the canvas shows the triangulation');
+  });
+
+  test('a broken solution lists its errors, marks them and zooms on click', async () => {
+    await dropFiles([{ name: 'tiny_square_4.crossing.solution.json', data: fixture('tiny_square_4.crossing.solution.json') }]);
+    await page.waitForSelector('#verdict[data-state="invalid"]');
+    const items = await page.$$eval('#issues li', (l) => l.map((x) => x.textContent));
+    assert.ok(items.length >= 1, 'at least one error is listed');
+    assert.ok(items.some((t) => /cross/i.test(t)), `an error mentions the crossing: ${items.join(' | ')}`);
+    const before = await page.screenshot({ clip: { x: 380, y: 60, width: 900, height: 700 } });
+    await page.click('#issues li >> nth=0');
+    await page.waitForSelector('#issues li.selected');
+    const afterShot = await page.screenshot({ clip: { x: 380, y: 60, width: 900, height: 700 } });
+    assert.notDeepEqual(before, afterShot, 'clicking an error changes the view');
+    await page.screenshot({ path: join(OUT, 'broken-solution.png') });
+  });
+
+  test('malformed and foreign files give a clear message naming the file, the page keeps working', async () => {
+    const count = await page.$$eval('#instances li', (l) => l.length);
+    await dropFiles([
+      { name: 'malformed.instance.json', data: fixture('malformed.instance.json') },
+      { name: 'truncated.json', data: fixture('truncated.json') },
+      { name: 'photo.png', data: new Uint8Array([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0xff]) },
+      { name: 'package.json', data: '{"name": "x", "version": "1.0.0"}' },
+    ]);
+    await page.waitForFunction(() => document.querySelectorAll('#messages li.error').length >= 4);
+    const msgs = await messages();
+    const find = (name) => msgs.find((m) => m.startsWith(`${name}:`));
+    assert.match(find('malformed.instance.json') ?? '', /invalid instance: .+/);
+    assert.match(find('truncated.json') ?? '', /not valid JSON/);
+    assert.match(find('photo.png') ?? '', /UTF-8|JSON/);
+    assert.match(find('package.json') ?? '', /neither/);
+    assert.equal(await page.$$eval('#instances li', (l) => l.length), count, 'nothing was added or lost');
+    // Still working: a good file loads afterwards.
+    await dropFiles([{ name: CHALLENGE[0], data: fixture(CHALLENGE[0]) }]);
+    await page.waitForSelector(`#instances li[data-uid="ortho_10_d2723dcc"]`);
+  });
+
+  test('a challenge instance is solved with animation, verified, downloaded and passes the CLI verifier', async () => {
+    await selectInstance('ortho_10_d2723dcc');
+    await page.fill('#budget', '3');
+    // Watch speed (one move per 0.1 s) so the animation can be sampled, then full speed.
+    await page.selectOption('#speed', { index: 1 });
+    const meshes = new Set();
+    const frames = new Set();
+    await page.click('#start');
+    for (let i = 0; i < 10; i++) {
+      const status = await page.getAttribute('#instances li[data-uid="ortho_10_d2723dcc"]', 'data-status');
+      if (status === 'verified' || status === 'failed' || status === 'error') break;
+      meshes.add(await page.getAttribute('#canvas', 'data-mesh'));
+      frames.add((await page.screenshot({ clip: { x: 380, y: 60, width: 900, height: 700 } })).toString('base64'));
+      await page.waitForTimeout(120);
+    }
+    await page.selectOption('#speed', { index: 4 });
+    await page.waitForSelector('#verdict[data-state="verified"]', { timeout: 60_000 });
+    const snapshots = Number(await page.getAttribute('#canvas', 'data-snapshots'));
+    assert.ok(snapshots >= 3, `several snapshots were drawn (${snapshots})`);
+    meshes.delete('');
+    assert.ok(meshes.size >= 2, `the triangulation changed while searching (${[...meshes].join(' ')})`);
+    assert.ok(frames.size >= 2, `the picture changed while searching (${frames.size} distinct frames)`);
+    await page.selectOption('#speed', { index: 3 });
+    const verdict = await page.textContent('#verdict');
+    assert.match(verdict, /verified/);
+    assert.ok((await inkFraction()) > 0.002);
+    await page.screenshot({ path: join(OUT, 'solved.png') });
+
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+    assert.equal(dl.suggestedFilename(), 'ortho_10_d2723dcc.solution.json');
+    const file = join(scratch, dl.suggestedFilename());
+    await dl.saveAs(file);
+    const sol = JSON.parse(readFileSync(file, 'utf8'));
+    assert.equal(sol.content_type, 'CG_SHOP_2025_Solution');
+    assert.equal(sol.instance_uid, 'ortho_10_d2723dcc');
+    cliVerify(join(FIX, CHALLENGE[0]), file);
+  });
+
+  test('pause, single step, resume and stop keep a verified best solution', async () => {
+    await dropFiles([{ name: 'tiny_square_4.instance.json', data: fixture('tiny_square_4.instance.json') }]);
+    await page.waitForFunction(() =>
+      [...document.querySelectorAll('#messages li.warn')].some((li) => /already loaded/.test(li.textContent ?? '')),
+    );
+    await dropFiles([{ name: CHALLENGE[1], data: fixture(CHALLENGE[1]) }]);
+    await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"]');
+    await selectInstance('point-set_10_c04b0024');
+    await page.fill('#budget', '30');
+    await page.selectOption('#speed', { index: 1 });
+    await page.click('#start');
+    await page.waitForSelector('#pause:not([disabled])');
+    await page.click('#pause');
+    await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"][data-status="paused"]');
+    const s0 = Number(await page.getAttribute('#canvas', 'data-snapshots'));
+    await page.click('#step');
+    await page.waitForFunction((n) => Number(document.getElementById('canvas')?.dataset.snapshots) > n, s0);
+    await page.click('#resume');
+    await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"][data-status="running"]');
+    await page.selectOption('#speed', { index: 4 });
+    await page.click('#stop');
+    await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"][data-status="verified"]', { timeout: 60_000 });
+    assert.match(await page.textContent('#verdict'), /verified/);
+  });
+
+  test('a zip of three instances is solved on the pool and downloaded as a zip of three verified solutions', async () => {
+    // A fresh page: the three instances come only from the zip.
+    await page.reload();
+    await page.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+    const zip = zipSync(Object.fromEntries(CHALLENGE.map((n) => [`batch/${n}`, strToU8(fixture(n))])));
+    await page.fill('#budget', '2');
+    await page.selectOption('#speed', { index: 4 });
+    await dropFiles([{ name: 'three.zip', data: zip }]);
+    await page.waitForSelector('#instances li[data-uid="simple-polygon-exterior_10_310dc6c7"]');
+    await page.click('#solve-all');
+    assert.equal(await page.$$eval('#instances li', (l) => l.length), 3);
+    for (const n of CHALLENGE) {
+      const uid = n.replace('.instance.json', '');
+      await page.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 90_000 });
+    }
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#download-all')]);
+    const file = join(scratch, 'solutions.zip');
+    await dl.saveAs(file);
+    const entries = unzipSync(new Uint8Array(readFileSync(file)));
+    const names = Object.keys(entries).sort();
+    for (const n of CHALLENGE) {
+      const sol = n.replace('.instance.json', '.solution.json');
+      assert.ok(names.includes(sol), `${sol} at the zip root (got ${names.join(', ')})`);
+      const out = join(scratch, sol);
+      writeFileSync(out, strFromU8(entries[sol]));
+      cliVerify(join(FIX, n), out);
+    }
+    assert.ok(names.every((n) => !n.includes('/')), 'all entries at the zip root');
+  });
+
+  test('no console errors and no request to another origin', () => {
+    assert.deepEqual(problems, []);
+    assert.deepEqual(foreign, []);
+  });
+});

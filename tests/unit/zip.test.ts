@@ -1,0 +1,86 @@
+import { strToU8, unzipSync, zipSync, strFromU8 } from 'fflate';
+import { describe, expect, it } from 'vitest';
+import { loadSources, type Source } from '../../web/src/io/load';
+import { isHiddenPath, isZip, readZip, writeZip } from '../../web/src/io/zip';
+
+const src = (name: string, data: Uint8Array): Source => ({ name, bytes: async () => data });
+
+describe('zip out', () => {
+  it('writes entries at the archive root that unzip to the same text', () => {
+    const files = [
+      { name: 'a.solution.json', text: '{"a":1}' },
+      { name: 'b.solution.json', text: '{"b":"1/3"}' },
+    ];
+    const bytes = writeZip(files);
+    expect(isZip(bytes)).toBe(true);
+    const back = unzipSync(bytes);
+    expect(Object.keys(back).sort()).toEqual(['a.solution.json', 'b.solution.json']);
+    expect(strFromU8(back['b.solution.json']!)).toBe('{"b":"1/3"}');
+  });
+
+  it('refuses duplicate or nested names', () => {
+    expect(() => writeZip([{ name: 'x', text: '' }, { name: 'x', text: '' }])).toThrow(/duplicate/);
+    expect(() => writeZip([{ name: 'd/x', text: '' }])).toThrow(/bad zip entry/);
+  });
+});
+
+describe('zip in', () => {
+  it('reads .json entries in subfolders and skips hidden folders and other files', () => {
+    const bytes = zipSync({
+      'inst/a.instance.json': strToU8('{"x":1}'),
+      'b.solution.JSON': strToU8('{"y":2}'),
+      '__MACOSX/inst/._a.instance.json': strToU8('junk'),
+      '.git/c.json': strToU8('{}'),
+      'README.txt': strToU8('hi'),
+    });
+    const z = readZip('set.zip', bytes);
+    expect(z.entries.map((e) => e.name)).toEqual(['set.zip/b.solution.JSON', 'set.zip/inst/a.instance.json']);
+    expect(z.errors).toEqual([]);
+  });
+
+  it('reports an entry that is not UTF-8', () => {
+    const z = readZip('z.zip', zipSync({ 'bad.json': new Uint8Array([0xff, 0xfe, 0x00]) }));
+    expect(z.entries).toEqual([]);
+    expect(z.errors).toEqual([{ name: 'z.zip/bad.json', message: 'not UTF-8 text' }]);
+  });
+
+  it('throws on a corrupt archive', () => {
+    const bytes = writeZip([{ name: 'a.json', text: '{"a": 1}'.repeat(50) }]);
+    const cut = bytes.slice(0, bytes.length - 30);
+    expect(() => readZip('cut.zip', cut)).toThrow(/not a readable zip/);
+  });
+
+  it('detects hidden paths like the official zip reader', () => {
+    expect(isHiddenPath('.hidden/a.json')).toBe(true);
+    expect(isHiddenPath('a/__pycache__/b.json')).toBe(true);
+    expect(isHiddenPath('a/b.solution.json')).toBe(false);
+  });
+});
+
+describe('loadSources', () => {
+  it('classifies plain files and zip entries, never throws, names the bad file', async () => {
+    const inst = '{"instance_uid":"u","num_points":3,"points_x":[0,1,0],"points_y":[0,0,1],"region_boundary":[0,1,2],"num_constraints":0,"additional_constraints":[]}';
+    const zip = writeZip([
+      { name: 'u.instance.json', text: inst },
+      { name: 'junk.json', text: 'nope' },
+    ]);
+    const out = await loadSources([
+      src('one.instance.json', strToU8(inst)),
+      src('all.zip', zip),
+      src('image.png', new Uint8Array([0x89, 0x50, 0x4e, 0x47, 0xff, 0xd8])),
+      src('broken.zip', new Uint8Array([0x50, 0x4b, 0x03, 0x04, 1, 2, 3])),
+      src('empty.zip', zipSync({ 'notes.txt': strToU8('x') })),
+    ]);
+    const summary = out.map((c) => [c.kind, c.name]);
+    expect(summary).toEqual([
+      ['instance', 'one.instance.json'],
+      ['error', 'all.zip/junk.json'],
+      ['instance', 'all.zip/u.instance.json'],
+      ['error', 'image.png'],
+      ['error', 'broken.zip'],
+      ['error', 'empty.zip'],
+    ]);
+    const png = out[3];
+    expect(png?.kind === 'error' && png.message).toMatch(/UTF-8|JSON/);
+  });
+});
