@@ -344,12 +344,7 @@ impl Improver {
     /// insertions, first as single points for the hole (exact polygon centres, points on its
     /// constrained edges), then greedily. Returns whether it reached zero; the caller rolls
     /// back otherwise.
-    fn repair(
-        &mut self,
-        cdt: &mut Cdt,
-        cp: &nonobtuse_cdt::Checkpoint,
-        budget: usize,
-    ) -> bool {
+    fn repair(&mut self, cdt: &mut Cdt, cp: &nonobtuse_cdt::Checkpoint, budget: usize) -> bool {
         if budget == 0 {
             return cdt.obtuse_count() == 0;
         }
