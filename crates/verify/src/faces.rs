@@ -8,6 +8,7 @@ use std::cmp::Ordering;
 use nonobtuse_exact::{Orientation, Point, orient};
 
 use crate::graph::Graph;
+use crate::order::cmp_coord;
 
 /// The traced faces.
 pub(crate) struct Faces {
@@ -30,10 +31,11 @@ pub(crate) fn head(g: &Graph, h: usize) -> usize {
 
 /// Upper half-plane (angle in [0, π)) before the lower one.
 fn half(p: &Point, q: &Point) -> u8 {
-    match q.y().cmp(p.y()) {
+    let ((px, py), (qx, qy)) = (p.to_f64(), q.to_f64());
+    match cmp_coord(q.y(), qy, p.y(), py) {
         Ordering::Greater => 0,
         Ordering::Less => 1,
-        Ordering::Equal => u8::from(q.x() < p.x()),
+        Ordering::Equal => u8::from(cmp_coord(q.x(), qx, p.x(), px) == Ordering::Less),
     }
 }
 

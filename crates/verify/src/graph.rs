@@ -14,6 +14,7 @@ use std::ops::ControlFlow;
 use nonobtuse_model::geom::{Aabb, for_each_overlapping_pair, for_each_overlapping_pair_between};
 use nonobtuse_model::{Instance, Solution};
 
+use crate::order::cmp_points;
 use crate::report::{Issue, IssueKind, issue};
 
 /// An undirected edge between canonical vertices `u < v`, with where it came from.
@@ -69,7 +70,7 @@ pub(crate) fn build(inst: &Instance, sol: &Solution, errors: &mut Vec<Issue>) ->
 
     // Duplicates: sort exactly, the smallest index of each group stands for it.
     let mut order: Vec<usize> = (0..total).collect();
-    order.sort_by(|&a, &b| pts[a].cmp(&pts[b]).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| cmp_points(&pts[a], &pts[b]).then(a.cmp(&b)));
     let mut canon: Vec<usize> = (0..total).collect();
     for w in 1..order.len() {
         let (first, i) = (canon[order[w - 1]], order[w]);
@@ -213,13 +214,13 @@ pub(crate) fn build(inst: &Instance, sol: &Solution, errors: &mut Vec<Issue>) ->
     let crossings = report_crossings(&pts, &raw, errors);
     if !crossings.is_empty() {
         let mut sorted: Vec<usize> = (0..total).filter(|&i| canon[i] == i).collect();
-        sorted.sort_by(|&a, &b| pts[a].cmp(&pts[b]));
+        sorted.sort_by(|&a, &b| cmp_points(&pts[a], &pts[b]));
         let mut cps: Vec<Point> = crossings.iter().map(|c| c.2.clone()).collect();
-        cps.sort();
+        cps.sort_by(cmp_points);
         cps.dedup();
         let mut ids = Vec::with_capacity(cps.len());
         for cp in &cps {
-            match sorted.binary_search_by(|&v| pts[v].cmp(cp)) {
+            match sorted.binary_search_by(|&v| cmp_points(&pts[v], cp)) {
                 Ok(k) => ids.push(sorted[k]),
                 Err(_) => {
                     ids.push(pts.len());
@@ -320,9 +321,9 @@ fn along(pts: &[Point], a: usize, b: usize, inner: &[usize]) -> Vec<usize> {
     chain.push(a);
     chain.push(b);
     // Along a line, lexicographic order is the order along the segment.
-    chain.sort_by(|&x, &y| pts[x].cmp(&pts[y]));
+    chain.sort_by(|&x, &y| cmp_points(&pts[x], &pts[y]));
     chain.dedup();
-    if pts[a] > pts[b] {
+    if cmp_points(&pts[a], &pts[b]) == std::cmp::Ordering::Greater {
         chain.reverse();
     }
     chain

@@ -29,6 +29,7 @@
 
 mod faces;
 mod graph;
+mod order;
 mod region;
 mod report;
 
