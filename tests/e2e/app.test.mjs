@@ -5,7 +5,7 @@
 
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { createServer as netServer } from 'node:net';
 import { tmpdir } from 'node:os';
@@ -53,15 +53,23 @@ function cliPath() {
   return candidates.find((p) => existsSync(p));
 }
 
-/** Runs the native exact verifier on a downloaded solution; it must exit 0. */
+/** Runs the native exact verifier on a downloaded solution: it must find it valid
+ * (exit 0 = valid and non-obtuse, 3 = valid with obtuse triangles). */
 function cliVerify(instanceFile, solutionFile) {
   const cli = cliPath();
   assert.ok(cli, 'native verifier not found: build it (cargo build -p nonobtuse-cli) or set NONOBTUSE_CLI');
+  const r = spawnSync(cli, ['verify', '--json', instanceFile, solutionFile], { encoding: 'utf8' });
+  assert.ok(r.status === 0 || r.status === 3, `CLI verifier rejected ${solutionFile}: exit ${r.status}\n${r.stdout}\n${r.stderr}`);
+  let parsed;
   try {
-    return execFileSync(cli, ['verify', instanceFile, solutionFile], { encoding: 'utf8', stdio: 'pipe' });
-  } catch (err) {
-    assert.fail(`CLI verifier rejected ${solutionFile}: exit ${err.status}\n${err.stdout}\n${err.stderr}`);
+    parsed = JSON.parse(r.stdout);
+  } catch {
+    assert.fail(`CLI verifier printed no JSON: ${r.stdout}`);
   }
+  const list = Array.isArray(parsed) ? parsed : [parsed];
+  assert.equal(list.length, 1, r.stdout);
+  assert.equal(list[0].report?.valid, true, `CLI report: ${r.stdout}`);
+  return list[0].report;
 }
 
 let server;

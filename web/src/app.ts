@@ -621,7 +621,9 @@ export class App {
     const b = this.renderer.bounds();
     const extent = b ? Math.max(b.maxX - b.minX, b.maxY - b.minY) : 1;
     this.redraw(false);
-    if (anchor) this.renderer.focus(anchor.x, anchor.y, issueSpan(issue, v.verified.positions, extent / 12));
+    // A located issue (a crossing, a point) gets a close-up; otherwise show its points/edges.
+    const span = issue.at ? extent / 6 : issueSpan(issue, v.verified.positions, extent / 12);
+    if (anchor) this.renderer.focus(anchor.x, anchor.y, span);
     this.updateVerification();
   }
 
