@@ -6,7 +6,10 @@
 
 use std::ops::ControlFlow;
 
-use nonobtuse_exact::{Orientation, Point, PolygonPosition, SegmentPosition, on_segment, orient};
+use nonobtuse_exact::{
+    BigInt, BigRational, Orientation, Point, PolygonPosition, SegmentPosition, on_segment, orient,
+};
+use num_traits::{One, ToPrimitive};
 
 /// An axis-aligned box `[min_x, max_x] × [min_y, max_y]` in f64 that contains the exact object.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,9 +74,6 @@ impl Aabb {
 }
 
 /// All pairs `(i, j)` with `i < j` whose boxes overlap, in ascending order.
-///
-/// A sweep over x (sort by `min_x`, keep the boxes still open) instead of all pairs: a
-/// triangulation's edges are short, so few boxes are open at any x.
 pub fn overlapping_pairs(boxes: &[Aabb]) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for_each_overlapping_pair(boxes, |i, j| {
@@ -87,29 +87,15 @@ pub fn overlapping_pairs(boxes: &[Aabb]) -> Vec<(usize, usize)> {
 /// Calls `visit(i, j)` (with `i < j`) for every pair of overlapping boxes, in a deterministic
 /// order, until it returns `Break`. Uses no memory per pair, so callers can cap the work on
 /// pathological input.
+///
+/// Small boxes go into a uniform grid of about one cell per box (a pair is reported in the
+/// first cell both occupy); boxes spanning many cells, like long boundary segments, are
+/// handled by a sweep over x. A triangulation's edges are short, so this is close to linear.
 pub fn for_each_overlapping_pair(
     boxes: &[Aabb],
-    mut visit: impl FnMut(usize, usize) -> ControlFlow<()>,
+    visit: impl FnMut(usize, usize) -> ControlFlow<()>,
 ) {
-    let mut order: Vec<usize> = (0..boxes.len()).collect();
-    order.sort_by(|&i, &j| boxes[i].min_x.total_cmp(&boxes[j].min_x).then(i.cmp(&j)));
-    let mut active: Vec<usize> = Vec::new();
-    for &i in &order {
-        let b = &boxes[i];
-        let mut k = 0;
-        while k < active.len() {
-            let j = active[k];
-            if boxes[j].max_x < b.min_x {
-                active.swap_remove(k);
-                continue;
-            }
-            if boxes[j].overlaps(b) && visit(i.min(j), i.max(j)).is_break() {
-                return;
-            }
-            k += 1;
-        }
-        active.push(i);
-    }
+    pairs_core(boxes, None, visit);
 }
 
 /// All pairs `(i, j)` with `a[i]` overlapping `b[j]`, in ascending order.
@@ -124,40 +110,164 @@ pub fn overlapping_pairs_between(a: &[Aabb], b: &[Aabb]) -> Vec<(usize, usize)> 
 }
 
 /// Calls `visit(i, j)` for every `a[i]` overlapping `b[j]`, in a deterministic order, until it
-/// returns `Break`.
+/// returns `Break`. Same method as [`for_each_overlapping_pair`].
 pub fn for_each_overlapping_pair_between(
     a: &[Aabb],
     b: &[Aabb],
     mut visit: impl FnMut(usize, usize) -> ControlFlow<()>,
 ) {
-    // Items tagged by set: (set, index).
-    let mut order: Vec<(usize, usize)> = (0..a.len()).map(|i| (0, i)).collect();
-    order.extend((0..b.len()).map(|j| (1, j)));
-    let get = |&(s, i): &(usize, usize)| if s == 0 { &a[i] } else { &b[i] };
-    order.sort_by(|p, q| get(p).min_x.total_cmp(&get(q).min_x).then(p.cmp(q)));
-    let mut active: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
-    for item in &order {
-        let (s, i) = *item;
-        let bx = get(item);
-        let other = 1 - s;
-        let set_other = if other == 0 { a } else { b };
-        let list = &mut active[other];
-        let mut k = 0;
-        while k < list.len() {
-            let j = list[k];
-            if set_other[j].max_x < bx.min_x {
-                list.swap_remove(k);
-                continue;
+    let mut all = a.to_vec();
+    all.extend_from_slice(b);
+    let tags: Vec<bool> = (0..all.len()).map(|i| i >= a.len()).collect();
+    let na = a.len();
+    // In the combined list, every cross pair has its `a` index first.
+    pairs_core(&all, Some(&tags), |i, j| visit(i, j - na));
+}
+
+/// Boxes spanning more grid cells than this are swept instead.
+const MAX_CELLS_PER_BOX: usize = 16;
+
+/// Reports overlapping pairs `i < j`; with `tags`, only pairs whose tags differ.
+fn pairs_core(
+    boxes: &[Aabb],
+    tags: Option<&[bool]>,
+    mut visit: impl FnMut(usize, usize) -> ControlFlow<()>,
+) {
+    let n = boxes.len();
+    let wanted = |i: usize, j: usize| tags.is_none_or(|t| t[i] != t[j]);
+    let finite = |b: &Aabb| {
+        b.min_x.is_finite() && b.max_x.is_finite() && b.min_y.is_finite() && b.max_y.is_finite()
+    };
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for b in boxes.iter().filter(|b| finite(b)) {
+        x0 = x0.min(b.min_x);
+        y0 = y0.min(b.min_y);
+        x1 = x1.max(b.max_x);
+        y1 = y1.max(b.max_y);
+    }
+    let g = ((n as f64).sqrt().ceil() as usize).clamp(1, 2048);
+    let (w, h) = ((x1 - x0) / g as f64, (y1 - y0) / g as f64);
+    let all: Vec<usize> = (0..n).collect();
+    if n < 64 || !(w > 0.0 && h > 0.0 && w.is_finite() && h.is_finite()) {
+        sweep(boxes, &all, &wanted, &mut visit);
+        return;
+    }
+    let cell =
+        |v: f64, lo: f64, size: f64| (((v - lo) / size).floor().max(0.0) as usize).min(g - 1);
+    let mut range = vec![[0usize; 4]; n];
+    let mut big = Vec::new();
+    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); g * g];
+    for (i, b) in boxes.iter().enumerate() {
+        if !finite(b) {
+            big.push(i);
+            continue;
+        }
+        let r = [
+            cell(b.min_x, x0, w),
+            cell(b.max_x, x0, w),
+            cell(b.min_y, y0, h),
+            cell(b.max_y, y0, h),
+        ];
+        if (r[1] - r[0] + 1) * (r[3] - r[2] + 1) > MAX_CELLS_PER_BOX {
+            big.push(i);
+            continue;
+        }
+        range[i] = r;
+        for cy in r[2]..=r[3] {
+            for cx in r[0]..=r[1] {
+                cells[cy * g + cx].push(i);
             }
-            if set_other[j].overlaps(bx) {
-                let (x, y) = if s == 0 { (i, j) } else { (j, i) };
-                if visit(x, y).is_break() {
+        }
+    }
+    for cy in 0..g {
+        for cx in 0..g {
+            let list = &cells[cy * g + cx];
+            for (k, &i) in list.iter().enumerate() {
+                for &j in &list[k + 1..] {
+                    // Report each pair once: in the first cell both boxes occupy.
+                    let first = (range[i][0].max(range[j][0]), range[i][2].max(range[j][2]));
+                    if first == (cx, cy)
+                        && wanted(i, j)
+                        && boxes[i].overlaps(&boxes[j])
+                        && visit(i.min(j), i.max(j)).is_break()
+                    {
+                        return;
+                    }
+                }
+            }
+        }
+    }
+    if big.is_empty() {
+        return;
+    }
+    // Big boxes against everything by a sweep in which small boxes only meet open big ones.
+    let mut is_big = vec![false; n];
+    for &i in &big {
+        is_big[i] = true;
+    }
+    let mut order = all;
+    order.sort_by(|&i, &j| boxes[i].min_x.total_cmp(&boxes[j].min_x).then(i.cmp(&j)));
+    let mut open_big: Vec<usize> = Vec::new();
+    let mut open_small: Vec<usize> = Vec::new();
+    for &i in &order {
+        let b = &boxes[i];
+        let lists: &mut [&mut Vec<usize>] = if is_big[i] {
+            &mut [&mut open_big, &mut open_small]
+        } else {
+            &mut [&mut open_big]
+        };
+        for list in lists.iter_mut() {
+            let mut k = 0;
+            while k < list.len() {
+                let j = list[k];
+                if boxes[j].max_x < b.min_x {
+                    list.swap_remove(k);
+                    continue;
+                }
+                if wanted(i, j) && boxes[j].overlaps(b) && visit(i.min(j), i.max(j)).is_break() {
                     return;
                 }
+                k += 1;
+            }
+        }
+        if is_big[i] {
+            open_big.push(i);
+        } else {
+            open_small.push(i);
+        }
+    }
+}
+
+/// Sweep over x: sort by `min_x`, keep the boxes still open, test the new box against them.
+fn sweep(
+    boxes: &[Aabb],
+    items: &[usize],
+    wanted: &dyn Fn(usize, usize) -> bool,
+    visit: &mut impl FnMut(usize, usize) -> ControlFlow<()>,
+) {
+    let mut order = items.to_vec();
+    order.sort_by(|&i, &j| boxes[i].min_x.total_cmp(&boxes[j].min_x).then(i.cmp(&j)));
+    let mut active: Vec<usize> = Vec::new();
+    for &i in &order {
+        let b = &boxes[i];
+        let mut k = 0;
+        while k < active.len() {
+            let j = active[k];
+            if boxes[j].max_x < b.min_x {
+                active.swap_remove(k);
+                continue;
+            }
+            if wanted(i, j) && boxes[j].overlaps(b) && visit(i.min(j), i.max(j)).is_break() {
+                return;
             }
             k += 1;
         }
-        active[s].push(i);
+        active.push(i);
     }
 }
 
@@ -221,6 +331,65 @@ impl PolygonLocator {
     }
 }
 
+/// `a.x·b.y − a.y·b.x` exactly, with an `i128` path for integer points and a single
+/// reduction otherwise (`BigRational` arithmetic would reduce after every operation).
+pub fn cross(a: &Point, b: &Point) -> BigRational {
+    if let (Some([ax, ay]), Some([bx, by])) = (small(a), small(b)) {
+        let v = ax as i128 * by as i128 - ay as i128 * bx as i128;
+        return BigRational::from_integer(BigInt::from(v));
+    }
+    let (p, q) = (a.x().numer(), a.x().denom());
+    let (t, u) = (a.y().numer(), a.y().denom());
+    let (v, w) = (b.x().numer(), b.x().denom());
+    let (r, s) = (b.y().numer(), b.y().denom());
+    BigRational::new(p * r * u * w - t * v * q * s, q * s * u * w)
+}
+
+/// Both coordinates as integers below 2^62 in magnitude (so products fit in `i128`).
+fn small(p: &Point) -> Option<[i64; 2]> {
+    if !p.is_integral() {
+        return None;
+    }
+    let x = p.x().numer().to_i64()?;
+    let y = p.y().numer().to_i64()?;
+    const LIMIT: i64 = 1 << 62;
+    (x.abs() < LIMIT && y.abs() < LIMIT).then_some([x, y])
+}
+
+/// Sums exact values, keeping integers apart so that the common integer terms never pay for
+/// a gcd.
+#[derive(Debug, Default)]
+pub struct ExactSum {
+    int: BigInt,
+    frac: BigRational,
+}
+
+impl ExactSum {
+    /// Adds `v`.
+    pub fn add(&mut self, v: BigRational) {
+        if v.denom().is_one() {
+            self.int += v.numer();
+        } else {
+            self.frac += v;
+        }
+    }
+
+    /// The total.
+    pub fn total(self) -> BigRational {
+        self.frac + BigRational::from_integer(self.int)
+    }
+}
+
+/// Twice the signed area of a polygon (positive when counter-clockwise), exactly; same value
+/// as `nonobtuse_exact::polygon_area2`, faster for integer and rational vertices.
+pub fn polygon_area2(poly: &[Point]) -> BigRational {
+    let mut sum = ExactSum::default();
+    for i in 0..poly.len() {
+        sum.add(cross(&poly[i], &poly[(i + 1) % poly.len()]));
+    }
+    sum.total()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -266,6 +435,30 @@ mod tests {
             }
         }
         assert_eq!(overlapping_pairs_between(left, right), expected);
+    }
+
+    #[test]
+    fn fast_area_matches_exact() {
+        let vals = [
+            "0",
+            "7",
+            "-3",
+            "7/3",
+            "-5/2",
+            "123456789012345678901234567890",
+            "1/3",
+        ];
+        let q = |s: &str| nonobtuse_exact::parse_rational(s).unwrap();
+        let mut poly = Vec::new();
+        for (i, x) in vals.iter().enumerate() {
+            poly.push(Point::new(q(x), q(vals[(i * 3 + 1) % vals.len()])));
+        }
+        for k in 3..=poly.len() {
+            assert_eq!(
+                polygon_area2(&poly[..k]),
+                nonobtuse_exact::polygon_area2(&poly[..k])
+            );
+        }
     }
 
     #[test]

@@ -7,7 +7,8 @@
 //! every decision is exact.
 
 use nonobtuse_exact::{
-    Point, SegmentIntersection, SegmentPosition, on_segment, segment_intersection,
+    Orientation, Point, SegmentIntersection, SegmentPosition, on_segment, orient,
+    segment_intersection,
 };
 use std::ops::ControlFlow;
 
@@ -358,6 +359,9 @@ fn report_crossings(
         if eu == fu || eu == fv || ev == fu || ev == fv {
             return ControlFlow::Continue(());
         }
+        if !crosses_properly(&pts[eu], &pts[ev], &pts[fu], &pts[fv]) {
+            return ControlFlow::Continue(());
+        }
         if let SegmentIntersection::Proper(at) =
             segment_intersection(&pts[eu], &pts[ev], &pts[fu], &pts[fv])
         {
@@ -395,6 +399,30 @@ fn report_crossings(
         ControlFlow::Continue(())
     });
     found
+}
+
+/// Segments ab and cd cross at a point interior to both. Exits at the first flat or
+/// same-side orientation: in a triangulation most candidate pairs are decided by one or two
+/// orientations, and exact zeros (collinear points are common) are the expensive ones.
+fn crosses_properly(a: &Point, b: &Point, c: &Point, d: &Point) -> bool {
+    let side = |p: &Point, q: &Point, r: &Point| match orient(p, q, r) {
+        Orientation::CounterClockwise => 1i8,
+        Orientation::Clockwise => -1,
+        Orientation::Collinear => 0,
+    };
+    let o1 = side(a, b, c);
+    if o1 == 0 {
+        return false;
+    }
+    let o2 = side(a, b, d);
+    if o2 != -o1 {
+        return false;
+    }
+    let o3 = side(c, d, a);
+    if o3 == 0 {
+        return false;
+    }
+    side(c, d, b) == -o3
 }
 
 /// Crossings listed (and split) at most; past this the solution is hopeless anyway, and

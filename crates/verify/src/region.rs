@@ -2,15 +2,15 @@
 //! nothing lies outside, and that the triangles' areas add up to the region's area exactly.
 
 use nonobtuse_exact::{
-    AngleClass, BigRational, Orientation, Point, PolygonPosition, angle_at, format_rational,
-    orient, polygon_area2,
+    AngleClass, BigRational, Orientation, Point, PolygonPosition, angle_at, format_rational, orient,
 };
 use nonobtuse_model::Instance;
-use nonobtuse_model::geom::PolygonLocator;
+use nonobtuse_model::geom::{ExactSum, PolygonLocator, cross, polygon_area2};
 use num_traits::{Signed, ToPrimitive, Zero};
 
 use crate::faces::{Faces, head, tail};
 use crate::graph::Graph;
+use crate::order::cmp_points;
 use crate::report::{Issue, IssueKind, issue};
 
 /// What the face analysis counted.
@@ -19,17 +19,34 @@ pub(crate) struct Counts {
     pub obtuse: Vec<[usize; 3]>,
 }
 
-fn cross(a: &Point, b: &Point) -> BigRational {
-    a.x() * b.y() - a.y() * b.x()
-}
-
 /// Twice the signed area of a face cycle.
 fn area2(g: &Graph, cycle: &[usize]) -> BigRational {
-    let mut s = BigRational::zero();
+    let mut s = ExactSum::default();
     for &h in cycle {
-        s += cross(&g.pts[tail(g, h)], &g.pts[head(g, h)]);
+        s.add(cross(&g.pts[tail(g, h)], &g.pts[head(g, h)]));
     }
-    s
+    s.total()
+}
+
+/// The face cycle encloses positive area (a bounded face, traced counter-clockwise).
+///
+/// At the lexicographically smallest vertex, visited once, the turn of the cycle has the sign
+/// of its area; only when that vertex repeats or the turn is flat is the exact area summed.
+fn is_bounded(g: &Graph, cycle: &[usize]) -> bool {
+    let vs: Vec<usize> = cycle.iter().map(|&h| tail(g, h)).collect();
+    let k = vs.len();
+    let min = (0..k)
+        .min_by(|&a, &b| cmp_points(&g.pts[vs[a]], &g.pts[vs[b]]))
+        .unwrap_or(0);
+    if k >= 3 && vs.iter().filter(|&&v| v == vs[min]).count() == 1 {
+        let (prev, next) = (vs[(min + k - 1) % k], vs[(min + 1) % k]);
+        match orient(&g.pts[prev], &g.pts[vs[min]], &g.pts[next]) {
+            Orientation::CounterClockwise => return true,
+            Orientation::Clockwise => return false,
+            Orientation::Collinear => {}
+        }
+    }
+    area2(g, cycle).is_positive()
 }
 
 fn list(vs: &[usize]) -> String {
@@ -156,9 +173,9 @@ pub(crate) fn check(g: &Graph, f: &Faces, inst: &Instance, errors: &mut Vec<Issu
     for face in 0..nf {
         let root = comp[tail(g, f.cycles[face][0])];
         if root != main && hole_inside[root] {
-            inside[face] = area2(g, &f.cycles[face]).is_positive();
+            inside[face] = is_bounded(g, &f.cycles[face]);
         } else if !inside[face] {
-            bounded_outside[face] = area2(g, &f.cycles[face]).is_positive();
+            bounded_outside[face] = is_bounded(g, &f.cycles[face]);
         }
     }
 
@@ -294,13 +311,13 @@ fn check_area(
     open.sort_by_key(|&h| (tail(g, h), h));
     let mut used = vec![false; open.len()];
     let first_from = |v: usize| open.partition_point(|&h| tail(g, h) < v);
-    let mut sum = BigRational::zero();
+    let mut sum = ExactSum::default();
     for s in 0..open.len() {
         let mut i = s;
         while !used[i] {
             used[i] = true;
             let h = open[i];
-            sum += cross(&g.pts[tail(g, h)], &g.pts[head(g, h)]);
+            sum.add(cross(&g.pts[tail(g, h)], &g.pts[head(g, h)]));
             let v = head(g, h);
             let mut j = first_from(v);
             while j < open.len() && tail(g, open[j]) == v && used[j] {
@@ -311,6 +328,7 @@ fn check_area(
             }
         }
     }
+    let sum = sum.total();
     let region = polygon_area2(boundary);
     if sum != region {
         let two = BigRational::from_integer(2.into());
