@@ -23,13 +23,13 @@
 use nonobtuse_cdt::{Cdt, Location, TriId, VertexId};
 use nonobtuse_exact::{BigRational, Point, SegmentPosition, on_segment};
 use nonobtuse_model::{Instance, Solution};
-use num_traits::{One, Signed};
+use num_traits::{One, Signed, Zero};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
 use crate::geom::{
-    self, MAX_CANDIDATE_BITS, circumcenter, foot_inside, polygon_center_candidates,
-    segment_candidates,
+    MAX_CANDIDATE_BITS, circumcenter, fan_violations, foot_inside, segment_candidates,
+    strictly_inside,
 };
 
 /// Largest cluster removed by one destroy-and-repair move.
@@ -46,6 +46,8 @@ const MAX_HOLE_TRIALS: usize = 48;
 const MAX_REPAIR_TRIALS: usize = 40;
 /// Obtuse triangles targeted per greedy repair insertion.
 const REPAIR_TARGETS: usize = 6;
+/// Obtuse triangles whose local candidates join a hole's single-point candidates.
+const HOLE_LOCAL_TARGETS: usize = 3;
 /// Triple tasks per sweep, as a multiple of the Steiner count.
 const TRIPLES_PER_POINT: usize = 2;
 
@@ -132,6 +134,8 @@ pub struct ImproveStats {
     pub sweeps: u64,
     /// Rounds of cluster moves started.
     pub cluster_rounds: u64,
+    /// Points moved to simpler coordinates by the polish run before each sweep.
+    pub polished: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -217,6 +221,10 @@ impl Improver {
             self.queue.clear();
         }
         if self.queue.is_empty() {
+            if self.dirty {
+                // Simpler coordinates make every later move cheaper.
+                self.stats.polished += polish(cdt) as u64;
+            }
             self.refill(cdt);
         }
         let Some(task) = self.queue.pop() else {
@@ -355,7 +363,7 @@ impl Improver {
             .collect();
         // One point for the whole hole.
         let mut cands = hole_candidates(cdt, &hole);
-        for t in cdt.obtuse_triangles().into_iter().take(REPAIR_TARGETS) {
+        for t in cdt.obtuse_triangles().into_iter().take(HOLE_LOCAL_TARGETS) {
             cands.extend(local_candidates(cdt, t));
         }
         let cands = tidy(cands);
@@ -687,7 +695,7 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
             continue;
         }
         let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
-        let cands = polygon_center_candidates(&poly, 10);
+        let cands = center_candidates(&poly, 10);
         let best = cands.first().map(|c| c.0).unwrap_or(0);
         for (v, x) in cands {
             if v == 0 || (v == best && v <= 1) {
@@ -786,10 +794,16 @@ fn local_candidates(cdt: &Cdt, t: TriId) -> Vec<Point> {
         for set in [&quad, &hex] {
             if let Some(cyc) = boundary_cycle(cdt, set) {
                 let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
-                for (v, x) in polygon_center_candidates(&poly, 6) {
+                let cands = center_candidates(&poly, 6);
+                let clean = cands.first().is_some_and(|c| c.0 == 0);
+                for (v, x) in cands {
                     if v <= 1 {
                         out.push(x);
                     }
+                }
+                if clean {
+                    // The quad already has an exact fan centre: skip the larger polygon.
+                    break;
                 }
             }
         }
@@ -812,13 +826,319 @@ fn local_candidates(cdt: &Cdt, t: TriId) -> Vec<Point> {
         } else {
             let (x, y) = c.to_f64();
             let r = Point::distance2_f64(&c, q).sqrt();
-            if let Some(s) = geom::snap(x, y, r / 64.0) {
+            if let Some(s) = fast_snap(x, y, r / 64.0) {
                 out.push(s);
             }
         }
     }
     out.push(Point::midpoint(a, b));
-    out.push(geom::inner_point(q, a, b));
+    out.push(inner_point(q, a, b));
+    out
+}
+
+// ------------------------------------------------------------------ fast candidate geometry
+
+/// The simplest fraction `p/q` in the closed interval `[lo, hi]` (0 <= lo <= hi), by the
+/// continued-fraction recursion in floating point. `None` when the recursion gets too deep
+/// or the numbers too large.
+fn simplest_f64(lo: f64, hi: f64, depth: u32) -> Option<(i128, i128)> {
+    if depth > 40 || !lo.is_finite() || !hi.is_finite() || hi > 1e15 {
+        return None;
+    }
+    let fl = lo.floor();
+    if fl == lo {
+        return Some((fl as i128, 1));
+    }
+    if fl + 1.0 <= hi {
+        return Some((fl as i128 + 1, 1));
+    }
+    // lo, hi in (fl, fl + 1): fl + 1 / x with x in [1/(hi - fl), 1/(lo - fl)].
+    let (p, q) = simplest_f64(1.0 / (hi - fl), 1.0 / (lo - fl), depth + 1)?;
+    let num = (fl as i128).checked_mul(p)?.checked_add(q)?;
+    if num.unsigned_abs() > 1 << 100 || p.unsigned_abs() > 1 << 100 {
+        return None;
+    }
+    Some((num, p))
+}
+
+/// A simple rational within about `r` of `v` (floating-point search, so the bound is only
+/// approximate; the result is exact and is checked by whoever uses it). Much cheaper than
+/// the exact search over the float's full binary expansion.
+pub fn fast_simple_near(v: f64, r: f64) -> Option<BigRational> {
+    if !v.is_finite() || !r.is_finite() || r <= 0.0 {
+        return None;
+    }
+    let (lo, hi) = (v - r, v + r);
+    let (neg, lo, hi) = if hi < 0.0 {
+        (true, -hi, -lo)
+    } else if lo <= 0.0 {
+        return Some(BigRational::zero());
+    } else {
+        (false, lo, hi)
+    };
+    match simplest_f64(lo, hi, 0) {
+        Some((p, q)) if q != 0 => {
+            let x = BigRational::new(p.into(), q.into());
+            Some(if neg { -x } else { x })
+        }
+        _ => BigRational::from_float(v),
+    }
+}
+
+/// The simple point in the box of half-width `r` around `(x, y)` (see [`fast_simple_near`]).
+pub fn fast_snap(x: f64, y: f64, r: f64) -> Option<Point> {
+    Some(Point::new(fast_simple_near(x, r)?, fast_simple_near(y, r)?))
+}
+
+/// A simple point strictly inside the triangle abc, near its centroid (exact centroid as a
+/// fallback).
+fn inner_point(a: &Point, b: &Point, c: &Point) -> Point {
+    let (ax, ay) = a.to_f64();
+    let (bx, by) = b.to_f64();
+    let (cx, cy) = c.to_f64();
+    let gx = (ax + bx + cx) / 3.0;
+    let gy = (ay + by + cy) / 3.0;
+    let scale = [
+        Point::distance2_f64(a, b),
+        Point::distance2_f64(b, c),
+        Point::distance2_f64(c, a),
+    ]
+    .iter()
+    .fold(f64::INFINITY, |m, v| m.min(v.sqrt()));
+    for div in [20.0, 200.0, 2000.0] {
+        if let Some(p) = fast_snap(gx, gy, scale / div)
+            && strictly_inside(&p, a, b, c)
+        {
+            return p;
+        }
+    }
+    let three = BigRational::from_integer(3.into());
+    Point::new(
+        (a.x() + b.x() + c.x()) / &three,
+        (a.y() + b.y() + c.y()) / &three,
+    )
+}
+
+fn fsub(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    (a.0 - b.0, a.1 - b.1)
+}
+fn fdot(a: (f64, f64), b: (f64, f64)) -> f64 {
+    a.0 * b.0 + a.1 * b.1
+}
+
+/// Fan-condition violations of `x` over `poly` in floating point with a relative slack.
+fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
+    let m = poly.len();
+    let mut bad = 0;
+    for i in 0..m {
+        let p = poly[i];
+        let q = poly[(i + 1) % m];
+        let e = fsub(q, p);
+        let t = tol * fdot(e, e);
+        let cross = e.0 * (x.1 - p.1) - e.1 * (x.0 - p.0);
+        let ok = cross > t
+            && fdot(fsub(x, p), e) >= -t
+            && fdot(fsub(x, q), (-e.0, -e.1)) >= -t
+            && fdot(fsub(p, x), fsub(q, x)) >= -t;
+        if !ok {
+            bad += 1;
+        }
+    }
+    bad
+}
+
+#[derive(Clone, Copy)]
+enum Recipe {
+    /// Intersection of slab sides `i` and `j` (side `2e` through the start of edge `e`,
+    /// `2e + 1` through its end).
+    Lines(usize, usize),
+    /// Second intersection of slab side `s` (through vertex `v`) with the diametral circle of
+    /// the edge `(u, w)` at `v`.
+    LineCircle(usize, usize, usize, usize),
+    /// Foot of vertex `i` on the line of its neighbours.
+    Foot(usize),
+}
+
+/// Slab side `s` of the polygon as `(n, c)` with the line `n · x = c`.
+fn slab_line(poly: &[Point], s: usize) -> (BigRational, BigRational, BigRational) {
+    let m = poly.len();
+    let e = s / 2;
+    let (p, q) = (&poly[e], &poly[(e + 1) % m]);
+    let at = if s.is_multiple_of(2) { p } else { q };
+    let nx = q.x() - p.x();
+    let ny = q.y() - p.y();
+    let c = &nx * at.x() + &ny * at.y();
+    (nx, ny, c)
+}
+
+fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
+    let m = poly.len();
+    match r {
+        Recipe::Lines(i, j) => {
+            let (a1, b1, c1) = slab_line(poly, i);
+            let (a2, b2, c2) = slab_line(poly, j);
+            let det = &a1 * &b2 - &b1 * &a2;
+            if det.is_zero() {
+                return None;
+            }
+            let x = (&c1 * &b2 - &b1 * &c2) / &det;
+            let y = (&a1 * &c2 - &c1 * &a2) / &det;
+            Some(Point::new(x, y))
+        }
+        Recipe::LineCircle(s, v, u, w) => {
+            let (nx, ny, _) = slab_line(poly, s);
+            let (dx, dy) = (-ny, nx);
+            let p = &poly[v];
+            let d2 = &dx * &dx + &dy * &dy;
+            if d2.is_zero() {
+                return None;
+            }
+            let sx = (p.x() - poly[u].x()) + (p.x() - poly[w].x());
+            let sy = (p.y() - poly[u].y()) + (p.y() - poly[w].y());
+            let t = -(sx * &dx + sy * &dy) / d2;
+            if t.is_zero() {
+                return None;
+            }
+            Some(Point::new(p.x() + &t * &dx, p.y() + &t * &dy))
+        }
+        Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
+    }
+}
+
+/// Fan-centre candidates for the CCW polygon `poly` (algorithms.md §2.3), like
+/// `geom::polygon_center_candidates` but with cheap snapping: the rational vertices of the
+/// arrangement of slab sides and diametral circles, screened in floating point; the best
+/// `keep` are built exactly, each with its exact violation count, plus simple points snapped
+/// near them and into the middle of the best group. Sorted by (violations, bit size).
+fn center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
+    let m = poly.len();
+    let mut out: Vec<(usize, Point)> = Vec::new();
+    if m < 3 {
+        return out;
+    }
+    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
+    let scale = (0..m)
+        .map(|i| Point::distance2_f64(&poly[i], &poly[(i + 1) % m]).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    let sv = |s: usize| {
+        if s.is_multiple_of(2) {
+            s / 2
+        } else {
+            (s / 2 + 1) % m
+        }
+    };
+    let snormal = |s: usize| {
+        let e = s / 2;
+        fsub(pf[(e + 1) % m], pf[e])
+    };
+    let mut recipes: Vec<(Recipe, (f64, f64))> = Vec::new();
+    let ns = 2 * m;
+    for i in 0..ns {
+        for j in i + 1..ns {
+            let (n1, n2) = (snormal(i), snormal(j));
+            let c1 = fdot(n1, pf[sv(i)]);
+            let c2 = fdot(n2, pf[sv(j)]);
+            let det = n1.0 * n2.1 - n1.1 * n2.0;
+            if det.abs() <= 1e-12 * fdot(n1, n1).sqrt() * fdot(n2, n2).sqrt() {
+                continue;
+            }
+            let x = (c1 * n2.1 - n1.1 * c2) / det;
+            let y = (n1.0 * c2 - c1 * n2.0) / det;
+            recipes.push((Recipe::Lines(i, j), (x, y)));
+        }
+    }
+    for s in 0..ns {
+        let v = sv(s);
+        let n = snormal(s);
+        let d = (-n.1, n.0);
+        let d2 = fdot(d, d);
+        let prev = (v + m - 1) % m;
+        let next = (v + 1) % m;
+        for (u, w) in [(prev, v), (v, next)] {
+            let su = fsub(pf[v], pf[u]);
+            let sw = fsub(pf[v], pf[w]);
+            let t = -fdot((su.0 + sw.0, su.1 + sw.1), d) / d2;
+            if t.abs() > 1e-12 {
+                recipes.push((
+                    Recipe::LineCircle(s, v, u, w),
+                    (pf[v].0 + t * d.0, pf[v].1 + t * d.1),
+                ));
+            }
+        }
+    }
+    for i in 0..m {
+        let a = pf[(i + m - 1) % m];
+        let b = pf[(i + 1) % m];
+        let e = fsub(b, a);
+        let t = fdot(fsub(pf[i], a), e) / fdot(e, e);
+        recipes.push((Recipe::Foot(i), (a.0 + t * e.0, a.1 + t * e.1)));
+    }
+    let mut scored: Vec<(usize, usize)> = recipes
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite())
+        .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k))
+        .collect();
+    scored.sort_unstable();
+    let Some(&(best, _)) = scored.first() else {
+        return out;
+    };
+    let group: Vec<(f64, f64)> = scored
+        .iter()
+        .take_while(|s| s.0 == best)
+        .map(|s| recipes[s.1].1)
+        .collect();
+    if group.len() >= 2 {
+        let k = group.len() as f64;
+        let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
+        let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
+        for div in [20.0, 500.0] {
+            if let Some(x) = fast_snap(cx, cy, scale / div) {
+                let v = fan_violations(&x, poly);
+                if v <= best {
+                    out.push((v, x));
+                    break;
+                }
+            }
+        }
+    }
+    // Only promising recipes (no worse than the best group, at most one violation) are
+    // turned into exact points: first as a simple point snapped close by (cheap, and simpler
+    // output), and only when no snap keeps the violation count, built exactly (needed where
+    // the feasible cell is a single point, e.g. an exact right angle).
+    let limit = best.max(1);
+    for &(fv, k) in scored.iter().take(keep) {
+        if fv > limit {
+            break;
+        }
+        let (fx, fy) = recipes[k].1;
+        let mut snapped = false;
+        for div in [50.0, 1000.0, 50000.0] {
+            if let Some(s) = fast_snap(fx, fy, scale / div)
+                && s.bit_size() <= MAX_CANDIDATE_BITS
+            {
+                let v = fan_violations(&s, poly);
+                if v <= fv {
+                    out.push((v, s));
+                    snapped = true;
+                    break;
+                }
+            }
+        }
+        if snapped {
+            continue;
+        }
+        let Some(x) = build_recipe(poly, recipes[k].0) else {
+            continue;
+        };
+        if x.bit_size() > MAX_CANDIDATE_BITS || poly.contains(&x) {
+            continue;
+        }
+        let v = fan_violations(&x, poly);
+        out.push((v, x));
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
+    out.dedup_by(|a, b| a.1 == b.1);
     out
 }
 
@@ -944,7 +1264,7 @@ fn simpler_positions(cdt: &Cdt, v: VertexId) -> Vec<Point> {
             return out;
         };
         let (lo, hi) = if tu < tw { (tu, tw) } else { (tw, tu) };
-        if let Some(x) = geom::simplest_on_segment(pa, pb, &lo, &hi) {
+        if let Some(x) = crate::geom::simplest_on_segment(pa, pb, &lo, &hi) {
             out.push(x);
         }
         // Narrowing windows around the current parameter.
@@ -977,7 +1297,7 @@ fn simpler_positions(cdt: &Cdt, v: VertexId) -> Vec<Point> {
         }
         let mut r = scale / 4.0;
         for _ in 0..14 {
-            if let Some(s) = geom::snap(x, y, r) {
+            if let Some(s) = fast_snap(x, y, r) {
                 out.push(s);
             }
             r /= 4.0;
@@ -1059,5 +1379,49 @@ mod tests {
         assert!(nonobtuse_exact::polygon_area2(&poly).is_positive());
         let c = hole_candidates(&cdt, &tris);
         assert!(c.contains(&Point::from_i64(2, 2)));
+    }
+
+    #[test]
+    fn fast_simple_near_is_close_and_simple() {
+        for (v, r) in [
+            (3.17, 0.01),
+            (-2.73, 0.01),
+            (0.3333, 0.001),
+            (1234.5678, 0.5),
+            (-0.004, 0.01),
+            (1e-7, 1e-9),
+            (2.0, 1e-12),
+        ] {
+            let x = fast_simple_near(v, r).unwrap();
+            let f = num_traits::ToPrimitive::to_f64(&x).unwrap();
+            assert!((f - v).abs() <= r * 1.000001, "{v} {r}: {x}");
+        }
+        assert_eq!(
+            fast_simple_near(0.3333, 0.001).unwrap(),
+            BigRational::new(1.into(), 3.into())
+        );
+        assert_eq!(fast_simple_near(-0.004, 0.01).unwrap(), BigRational::zero());
+        assert_eq!(
+            fast_simple_near(1234.5678, 0.5).unwrap(),
+            BigRational::from_integer(1235.into())
+        );
+        // The exact search agrees on simple cases.
+        let s = crate::geom::simple_near(3.17, 0.01).unwrap();
+        assert_eq!(fast_simple_near(3.17, 0.01).unwrap(), s);
+    }
+
+    #[test]
+    fn center_candidates_of_a_square() {
+        let sq = [
+            Point::from_i64(0, 0),
+            Point::from_i64(2, 0),
+            Point::from_i64(2, 2),
+            Point::from_i64(0, 2),
+        ];
+        let c = center_candidates(&sq, 6);
+        assert_eq!(c[0], (0, Point::from_i64(1, 1)));
+        for (v, x) in &c {
+            assert_eq!(*v, fan_violations(x, &sq));
+        }
     }
 }
