@@ -15,11 +15,13 @@ use crate::ortho::{grid_candidate, is_axis_parallel};
 use crate::{Phase, Snapshot};
 
 /// Obtuse triangles targeted per construction step.
-const MAX_TARGETS: usize = 10;
+const MAX_TARGETS: usize = 8;
 /// Root moves that get a second-level lookahead.
 const LOOKAHEAD_ROOTS: usize = 4;
 /// Follow-up moves evaluated per lookahead root.
 const LOOKAHEAD_CHILDREN: usize = 12;
+/// Cost per bit of a candidate's coordinates (a tie-breaker that keeps numbers small).
+const BIT_WEIGHT: f64 = 0.004;
 /// Construction attempts (restarts) per session.
 const MAX_ATTEMPTS: u32 = 64;
 
@@ -57,6 +59,8 @@ pub struct Engine {
     n: usize,
     /// Improvement passes started in this attempt.
     passes: u32,
+    /// Candidates with more bits than this are skipped (scaled with the input's size).
+    bit_cap: u64,
 }
 
 fn cost_of(cdt: &Cdt) -> f64 {
@@ -117,6 +121,13 @@ impl Engine {
             attempt_min: (usize::MAX, 0),
             n: n as usize,
             passes: 0,
+            bit_cap: instance
+                .points
+                .iter()
+                .map(|p| 6 * p.bit_size())
+                .max()
+                .unwrap_or(0)
+                .max(MAX_CANDIDATE_BITS),
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -398,15 +409,19 @@ impl Engine {
             out.push(centroid);
             return out;
         }
-        let cc = circumcenter(q, a, b).map(|c| {
-            if c.bit_size() <= 64 {
-                c
-            } else {
-                let (x, y) = c.to_f64();
-                let r = Point::distance2_f64(&c, q).sqrt();
-                geom::snap(x, y, r / 64.0).unwrap_or(c)
-            }
-        });
+        let cc = {
+            let (qx, qy) = q.to_f64();
+            let (ax, ay) = a.to_f64();
+            let (bx, by) = b.to_f64();
+            let (ux, uy) = (ax - qx, ay - qy);
+            let (vx, vy) = (bx - qx, by - qy);
+            let d = 2.0 * (ux * vy - uy * vx);
+            let (u2, v2) = (ux * ux + uy * uy, vx * vx + vy * vy);
+            let cx = qx + (vy * u2 - uy * v2) / d;
+            let cy = qy + (ux * v2 - vx * u2) / d;
+            let r = ((cx - qx).powi(2) + (cy - qy).powi(2)).sqrt();
+            geom::snap(cx, cy, r / 64.0).or_else(|| circumcenter(q, a, b))
+        };
         if threat >= 10 {
             if let Some(c) = cc
                 && c.bit_size() <= MAX_CANDIDATE_BITS
@@ -443,7 +458,7 @@ impl Engine {
             let hex = self.expand(&quad, &mut used, &|_| true);
             for poly in [&quad, &hex] {
                 let pts = self.cycle_points(poly);
-                for (v, x) in polygon_center_candidates(&pts, 6) {
+                for (v, x) in polygon_center_candidates(&pts, 4) {
                     if v <= 1 {
                         out.push(x);
                     }
@@ -542,6 +557,7 @@ impl Engine {
         let targets = self.targets();
         let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId)> = Vec::new();
         let mut order = 0usize;
+        let mut seen: std::collections::BTreeSet<Point> = std::collections::BTreeSet::new();
         for &t in &targets {
             let Some(k) = self.cdt.obtuse_corner(t) else {
                 continue;
@@ -551,11 +567,15 @@ impl Engine {
             cands.sort();
             cands.dedup();
             for p in cands {
-                if p.bit_size() > MAX_CANDIDATE_BITS {
+                let bits = p.bit_size();
+                if bits > self.bit_cap || !seen.insert(p.clone()) {
                     continue;
                 }
                 if let Some(c) = self.trial(&p, t) {
-                    scored.push((c, p.bit_size(), order, p, qv, t));
+                    // Simpler coordinates win among near-equal moves (and keep later
+                    // arithmetic fast).
+                    let c = c + BIT_WEIGHT * bits as f64;
+                    scored.push((c, bits, order, p, qv, t));
                     order += 1;
                 }
             }

@@ -25,8 +25,57 @@ pub fn rat(f: f64) -> Option<BigRational> {
     }
 }
 
+/// The simplest rational in `[lo, hi]` (smallest denominator), found by continued fractions
+/// in floating point; `None` if the interval is empty or the numbers get too large. The
+/// result is exact; it lies in the interval up to float rounding (callers check exactly).
+pub fn simplest_f64(lo: f64, hi: f64) -> Option<(i128, i128)> {
+    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+        return None;
+    }
+    if lo <= 0.0 && hi >= 0.0 {
+        return Some((0, 1));
+    }
+    if hi < 0.0 {
+        return simplest_f64(-hi, -lo).map(|(p, q)| (-p, q));
+    }
+    // 0 < lo <= hi. Convergents h/k of the continued fraction.
+    let (mut lo, mut hi) = (lo, hi);
+    let (mut h0, mut h1): (i128, i128) = (0, 1);
+    let (mut k0, mut k1): (i128, i128) = (1, 0);
+    for _ in 0..64 {
+        let f = lo.floor();
+        let a = if lo == f {
+            f
+        } else if f + 1.0 <= hi {
+            f + 1.0
+        } else {
+            f
+        };
+        if a > 1e15 {
+            return None;
+        }
+        let ai = a as i128;
+        let h2 = ai.checked_mul(h1)?.checked_add(h0)?;
+        let k2 = ai.checked_mul(k1)?.checked_add(k0)?;
+        (h0, h1, k0, k1) = (h1, h2, k1, k2);
+        if a != f || lo == f {
+            return Some((h1, k1));
+        }
+        // a = floor(lo) = floor(hi): recurse on the reciprocals of the fractional parts.
+        let (nlo, nhi) = (1.0 / (hi - f), 1.0 / (lo - f));
+        if !(nlo.is_finite() && nhi.is_finite()) {
+            return Some((h1, k1));
+        }
+        (lo, hi) = (nlo, nhi);
+    }
+    None
+}
+
 /// The simplest rational in `[v - r, v + r]` (r > 0).
 pub fn simple_near(v: f64, r: f64) -> Option<BigRational> {
+    if let Some((p, q)) = simplest_f64(v - r, v + r) {
+        return Some(BigRational::new(p.into(), q.into()));
+    }
     let lo = rat(v - r)?;
     let hi = rat(v + r)?;
     simplest_in_closed(&lo, &hi)
@@ -333,7 +382,24 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
             Line::through_perp(q, p, q)
         }
     };
-    for &(_, k) in scored.iter().take(keep) {
+    for (rank, &(fv, k)) in scored.iter().take(keep).enumerate() {
+        // A simple point next to the arrangement vertex (cheap, usually inside its cell).
+        let (fx, fy) = recipes[k].1;
+        if let Some(s) = snap(fx, fy, scale / 1000.0)
+            && !poly.contains(&s)
+        {
+            let v = fan_violations(&s, poly);
+            if v <= fv {
+                out.push((v, s));
+                if rank >= 2 {
+                    continue;
+                }
+            }
+        }
+        if rank >= 2 {
+            continue;
+        }
+        // The exact vertex (right angles where the cell degenerates), for the best two.
         let x = match recipes[k].0 {
             Recipe::Lines(i, j) => intersect(&exact_line(i), &exact_line(j)),
             Recipe::LineCircle(s, v, u, w) => {
@@ -348,19 +414,7 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
         if poly.contains(&x) {
             continue;
         }
-        let v = fan_violations(&x, poly);
-        if x.bit_size() > 96 {
-            // Also offer a simple point close by (inside the same cell if lucky).
-            let (fx, fy) = x.to_f64();
-            if let Some(s) = snap(fx, fy, scale / 1000.0)
-                && fan_violations(&s, poly) <= v
-            {
-                out.push((v, s));
-            }
-        }
-        if x.bit_size() <= MAX_CANDIDATE_BITS {
-            out.push((v, x));
-        }
+        out.push((fan_violations(&x, poly), x));
     }
     out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
     out.dedup_by(|a, b| a.1 == b.1);
@@ -452,8 +506,8 @@ pub fn segment_candidates(a: &Point, b: &Point, edges: &[(Point, Point)]) -> Vec
         let w = hi - lo;
         if w > 1e-9 {
             let m = w * 0.05;
-            if let (Some(l), Some(h)) = (rat(lo + m), rat(hi - m))
-                && let Some(t) = simplest_in_closed(&l, &h)
+            if let Some((p, q)) = simplest_f64(lo + m, hi - m)
+                && let t = BigRational::new(p.into(), q.into())
                 && t.is_positive()
                 && t < BigRational::from_integer(1.into())
             {
@@ -560,6 +614,28 @@ mod tests {
         for x in &c {
             assert!(x.y().is_zero());
         }
+    }
+
+    #[test]
+    fn simplest_f64_matches_exact() {
+        for (lo, hi) in [
+            (0.31, 0.35),
+            (2.5, 2.6),
+            (-2.5, -2.3),
+            (3.0, 3.0),
+            (0.0001, 0.0002),
+        ] {
+            let (p, q) = simplest_f64(lo, hi).unwrap();
+            let f = p as f64 / q as f64;
+            assert!(
+                f >= lo - 1e-12 && f <= hi + 1e-12,
+                "{p}/{q} not in [{lo}, {hi}]"
+            );
+            let exact = simplest_in_closed(&rat(lo).unwrap(), &rat(hi).unwrap()).unwrap();
+            assert!(exact.denom() <= &BigRational::new(q.into(), 1.into()).to_integer());
+        }
+        assert_eq!(simplest_f64(0.31, 0.35), Some((1, 3)));
+        assert!(simplest_f64(2.0, 1.0).is_none());
     }
 
     #[test]

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use nonobtuse_exact::{BigInt, Point};
 use nonobtuse_model::{Instance, Solution, parse_instance, solution_to_json};
-use nonobtuse_solver::{Phase, Session, SolverOptions};
+use nonobtuse_solver::{Session, SolverOptions};
 
 fn challenge(uid: &str) -> Instance {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -23,9 +23,14 @@ fn solve(instance: &Instance, seed: u64, max_steps: u64) -> (Session, Solution) 
         max_steps: Some(max_steps),
     };
     let mut s = Session::new(instance, options).unwrap();
+    let mut feasible_at = None;
     loop {
-        let p = s.step_units(50);
-        if p.done || p.phase != Phase::Construct && p.steps > 400 {
+        let p = s.step_units(20);
+        if p.best_steiner.is_some() && feasible_at.is_none() {
+            feasible_at = Some(p.steps);
+        }
+        // Construction to the first non-obtuse state, then a little improvement.
+        if p.done || feasible_at.is_some_and(|f| p.steps > f + 100) {
             break;
         }
     }
