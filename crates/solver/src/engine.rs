@@ -11,6 +11,7 @@ use crate::geom::{
     self, MAX_CANDIDATE_BITS, circumcenter, foot_inside, inner_point, polygon_center_candidates,
     segment_candidates,
 };
+use crate::improve::{Improver, MoveOutcome};
 use crate::ortho::{grid_candidate, is_axis_parallel};
 use crate::{Phase, Snapshot};
 
@@ -22,8 +23,6 @@ const LOOKAHEAD_ROOTS: usize = 4;
 const LOOKAHEAD_CHILDREN: usize = 12;
 /// Cost per bit of a candidate's coordinates (a tie-breaker that keeps numbers small).
 const BIT_WEIGHT: f64 = 0.004;
-/// Construction attempts (restarts) per session.
-const MAX_ATTEMPTS: u32 = 64;
 
 #[derive(Clone)]
 struct Best {
@@ -45,9 +44,6 @@ pub struct Engine {
     construct_budget: u64,
     best: Option<Best>,
     changed: Vec<u32>,
-    queue: Vec<VertexId>,
-    pass_success: bool,
-    merge_mode: bool,
     finished: bool,
     lookahead: bool,
     /// The initial CDT, for restarts.
@@ -57,8 +53,8 @@ pub struct Engine {
     /// Fewest obtuse triangles in this attempt, and the construction step it was reached.
     attempt_min: (usize, u64),
     n: usize,
-    /// Improvement passes started in this attempt.
-    passes: u32,
+    /// Phase B search (remove, merge, triple, cluster moves).
+    improver: Improver,
     /// Candidates with more bits than this are skipped (scaled with the input's size).
     bit_cap: u64,
 }
@@ -111,16 +107,13 @@ impl Engine {
             construct_budget: 400 * n + 20_000,
             best: None,
             changed: Vec::new(),
-            queue: Vec::new(),
-            pass_success: false,
-            merge_mode: false,
             finished: false,
             lookahead: false,
             initial: cdt_initial,
             attempt: 0,
             attempt_min: (usize::MAX, 0),
             n: n as usize,
-            passes: 0,
+            improver: Improver::new(seed ^ 0x9e37_79b9_7f4a_7c15),
             bit_cap: instance
                 .points
                 .iter()
@@ -275,13 +268,14 @@ impl Engine {
         self.shuffle(&mut facing);
         self.shuffle(&mut rest);
         let mut out: Vec<TriId> = Vec::new();
-        facing.truncate(MAX_TARGETS / 2);
+        let limit = self.max_targets();
+        facing.truncate(limit / 2);
         out.extend(facing);
-        let room = MAX_TARGETS.saturating_sub(out.len());
+        let room = limit.saturating_sub(out.len());
         ns.truncate(room);
         out.extend(ns);
         if out.is_empty() {
-            rest.truncate(MAX_TARGETS);
+            rest.truncate(limit);
             out = rest;
         }
         out
@@ -574,7 +568,7 @@ impl Engine {
                 if let Some(c) = self.trial(&p, t) {
                     // Simpler coordinates win among near-equal moves (and keep later
                     // arithmetic fast).
-                    let c = c + BIT_WEIGHT * bits as f64;
+                    let c = c + self.bit_weight() * bits as f64;
                     scored.push((c, bits, order, p, qv, t));
                     order += 1;
                 }
@@ -621,15 +615,22 @@ impl Engine {
         }
     }
 
+    /// Cost per coordinate bit in this attempt.
+    fn bit_weight(&self) -> f64 {
+        [BIT_WEIGHT, 0.0, 5.0 * BIT_WEIGHT][(self.attempt as usize / 2) % 3]
+    }
+
+    /// Obtuse triangles targeted per step in this attempt.
+    fn max_targets(&self) -> usize {
+        [MAX_TARGETS, MAX_TARGETS / 2, MAX_TARGETS * 3 / 2][self.attempt as usize % 3]
+    }
+
     /// Starts a new construction attempt from the initial CDT with the next strategy.
     fn restart(&mut self) {
         self.attempt += 1;
         self.cdt = self.initial.clone();
         self.threat.clear();
-        self.queue.clear();
-        self.merge_mode = false;
-        self.pass_success = false;
-        self.passes = 0;
+        self.changed.clear();
         self.lookahead = self.attempt % 2 == 1;
         self.attempt_min = (usize::MAX, self.construct_steps);
         self.phase = if self.cdt.obtuse_count() == 0 {
@@ -665,109 +666,23 @@ impl Engine {
 
     fn improve_step(&mut self) {
         if self.cdt.obtuse_count() > 0 {
-            // A repair left obtuse triangles (should not happen): go back to construction.
+            // Not expected (the improver keeps the state non-obtuse): construct again.
             self.phase = Phase::Construct;
             return;
         }
-        if self.queue.is_empty() {
-            if self.pass_success || self.passes == 0 {
-                self.pass_success = false;
-            } else if !self.merge_mode {
-                self.merge_mode = true;
-            } else {
-                self.restart_or_finish();
-                return;
-            }
-            let mut q = self.cdt.steiner_vertices();
-            if q.is_empty() {
+        self.changed.clear();
+        match self.improver.step(&mut self.cdt) {
+            MoveOutcome::Improved { .. } | MoveOutcome::Plateau { .. } => self.record_best(),
+            MoveOutcome::Failed { .. } => {}
+            MoveOutcome::Idle => {
                 self.phase = Phase::Done;
                 self.finished = true;
-                return;
-            }
-            self.shuffle(&mut q);
-            self.queue = q;
-            self.passes += 1;
-            return;
-        }
-        let v = self.queue.pop().expect("non-empty");
-        if !self.cdt.steiner_vertices().contains(&v) {
-            return;
-        }
-        self.changed.clear();
-        if self.merge_mode {
-            self.try_merge(v);
-        } else {
-            let cp = self.cdt.checkpoint();
-            if self.cdt.remove(v).is_ok() && self.cdt.obtuse_count() == 0 {
-                self.cdt.commit(cp);
-                self.changed.push(v);
-                self.pass_success = true;
-                self.record_best();
-            } else {
-                self.cdt.rollback(cp);
             }
         }
     }
 
-    /// After a finished improvement pass: try another construction (a different strategy
-    /// may find fewer points) while attempts remain; the best solution is kept throughout.
-    fn restart_or_finish(&mut self) {
-        if self.attempt < MAX_ATTEMPTS {
-            self.restart();
-        } else {
-            self.phase = Phase::Done;
-            self.finished = true;
-        }
-    }
-
-    /// Removes `v` and one adjacent Steiner point, then tries to repair with one insertion.
-    fn try_merge(&mut self, v: VertexId) {
-        let mut nbrs: Vec<VertexId> = Vec::new();
-        for t in self.cdt.vertex_triangles(v) {
-            for w in self.cdt.triangle(t) {
-                if w != v && self.cdt.is_steiner(w) && !nbrs.contains(&w) {
-                    nbrs.push(w);
-                }
-            }
-        }
-        nbrs.sort();
-        for u in nbrs {
-            let cp = self.cdt.checkpoint();
-            if self.cdt.remove(v).is_err() || self.cdt.remove(u).is_err() {
-                self.cdt.rollback(cp);
-                continue;
-            }
-            if self.cdt.obtuse_count() == 0 {
-                self.cdt.commit(cp);
-                self.pass_success = true;
-                self.record_best();
-                return;
-            }
-            let obt = self.cdt.obtuse_triangles();
-            if obt.len() <= 6 {
-                let mut cands: Vec<Point> = Vec::new();
-                for &t in &obt {
-                    cands.extend(self.candidates(t));
-                }
-                cands.sort();
-                cands.dedup();
-                for p in cands {
-                    let inner = self.cdt.checkpoint();
-                    if self.cdt.insert(p).is_ok() && self.cdt.obtuse_count() == 0 {
-                        self.cdt.commit(inner);
-                        self.cdt.commit(cp);
-                        self.pass_success = true;
-                        self.record_best();
-                        return;
-                    }
-                    self.cdt.rollback(inner);
-                }
-            }
-            self.cdt.rollback(cp);
-        }
-    }
-
-    /// A one-line description of the current state.
+    /// A one-line description of the current state (set `NONOBTUSE_DEBUG_TRIS` to list
+    /// the obtuse triangles too).
     pub fn debug_state(&self) -> String {
         let bits = self
             .cdt
@@ -792,14 +707,14 @@ impl Engine {
             }
         }
         format!(
-            "phase={:?} steps={} steiner={} obtuse={} cost={:.1} maxbits={} last={:?}{extra}",
+            "phase={:?} steps={} steiner={} obtuse={} cost={:.1} maxbits={} attempt={}{extra}",
             self.phase,
             self.steps,
             self.cdt.steiner_count(),
             self.cdt.obtuse_count(),
             cost_of(&self.cdt),
             bits,
-            self.changed.first().map(|&v| self.cdt.point(v).to_string())
+            self.attempt,
         )
     }
 
