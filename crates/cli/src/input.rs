@@ -208,6 +208,9 @@ fn read_zip(path: &Path, kind: Kind) -> Vec<TextFile> {
             .take(MAX_FILE_BYTES + 1)
             .read_to_end(&mut bytes)
         {
+            Ok(_) if bytes.len() as u64 > MAX_FILE_BYTES => Err(format!(
+                "entry is more than the {MAX_FILE_BYTES} bytes accepted"
+            )),
             Ok(_) => String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}")),
             Err(e) => Err(format!("cannot read zip entry: {e}")),
         };
