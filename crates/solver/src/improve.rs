@@ -13,8 +13,13 @@
 //!   `r = sqrt(U·w)·d` of a random seed point (d = distance to its nearest Steiner
 //!   neighbour), then repair greedily with at most k − 1 insertions; `w` starts at 2, grows by
 //!   1 after a full round of failures and is reset to 2 after a success;
-//! - **relocate** (plateau, rare): move one point to another position that keeps the state
-//!   non-obtuse.
+//! - **relocate** (plateau): move one point to another exact fan centre of its hole that
+//!   keeps the state non-obtuse.
+//!
+//! The first unit of work queues a sweep: every removal, every merge of adjacent points and
+//! some triples. After every accepted move the changed neighbourhood is queued again (local
+//! re-examination); when the queue runs dry a round of cluster moves and relocations (half
+//! each) follows, and coordinates are polished.
 //!
 //! Work comes in cheap deterministic units ([`Improver::step`]); a seed and a number of steps
 //! reproduce a run. [`polish`] simplifies coordinates (Phase C) and [`cdt_from_solution`] warm
@@ -39,7 +44,7 @@ const MAX_WEIGHT: f64 = 40.0;
 /// Probability that a cluster move accepts an equal count (plateau walk).
 const PLATEAU_P: f64 = 0.05;
 /// Probability that a cluster-round slot tries a relocation instead.
-const RELOCATE_P: f64 = 0.05;
+const RELOCATE_P: f64 = 0.5;
 /// Candidates tried per re-solve of a hole.
 const MAX_HOLE_TRIALS: usize = 48;
 /// Candidates scored per greedy repair insertion.
@@ -158,12 +163,14 @@ enum Round {
 pub struct Improver {
     rng: Pcg64Mcg,
     queue: Vec<Task>,
-    /// Something changed since the last sweep started.
+    /// A full sweep is due (only at the start: later changes are re-examined locally).
     dirty: bool,
     round: Round,
     round_success: bool,
     weight: f64,
     stats: ImproveStats,
+    /// Steiner vertices near the last accepted move.
+    touched: Vec<VertexId>,
 }
 
 impl Improver {
@@ -177,6 +184,7 @@ impl Improver {
             round_success: false,
             weight: 2.0,
             stats: ImproveStats::default(),
+            touched: Vec::new(),
         }
     }
 
@@ -217,14 +225,9 @@ impl Improver {
             return MoveOutcome::Idle;
         }
         self.stats.steps += 1;
-        if self.dirty && self.round == Round::Cluster {
-            self.queue.clear();
-        }
         if self.queue.is_empty() {
-            if self.dirty {
-                // Simpler coordinates make every later move cheaper.
-                self.stats.polished += polish(cdt) as u64;
-            }
+            // Simpler coordinates make every later move cheaper.
+            self.stats.polished += polish(cdt) as u64;
             self.refill(cdt);
         }
         let Some(task) = self.queue.pop() else {
@@ -253,7 +256,11 @@ impl Improver {
         if !accepted {
             return MoveOutcome::Failed { kind };
         }
-        self.dirty = true;
+        // Re-examine the changed neighbourhood first.
+        let touched = std::mem::take(&mut self.touched);
+        let mut local = self.tasks_for(cdt, &touched);
+        local.reverse();
+        self.queue.extend(local);
         if after < before {
             self.stats.improved[kind.index()] += 1;
             self.stats.removed += (before - after) as u64;
@@ -269,8 +276,8 @@ impl Improver {
         }
     }
 
-    /// Fills the task queue: a sweep of removals, merges and triples over all Steiner points
-    /// when the state changed since the last sweep, otherwise a round of cluster moves.
+    /// Fills the task queue: the initial sweep of removals, merges and triples over all
+    /// Steiner points, later rounds of cluster moves and relocations.
     fn refill(&mut self, cdt: &Cdt) {
         let mut s = cdt.steiner_vertices();
         if s.is_empty() {
@@ -282,34 +289,7 @@ impl Improver {
             self.round = Round::Sweep;
             self.stats.sweeps += 1;
             self.shuffle(&mut s);
-            tasks.extend(s.iter().map(|&v| Task::Remove(v)));
-            let mut pairs: Vec<(VertexId, VertexId)> = Vec::new();
-            let mut triples: Vec<(VertexId, VertexId, VertexId)> = Vec::new();
-            let mut sorted = s.clone();
-            sorted.sort_unstable();
-            for &v in &sorted {
-                let nv = steiner_neighbors(cdt, v);
-                for &u in &nv {
-                    if u > v {
-                        pairs.push((v, u));
-                    }
-                }
-                // Paths u - v - w centred at v.
-                for (i, &u) in nv.iter().enumerate() {
-                    for &w in &nv[i + 1..] {
-                        let mut t = [u, v, w];
-                        t.sort_unstable();
-                        triples.push((t[0], t[1], t[2]));
-                    }
-                }
-            }
-            triples.sort_unstable();
-            triples.dedup();
-            self.shuffle(&mut pairs);
-            self.shuffle(&mut triples);
-            triples.truncate(TRIPLES_PER_POINT * s.len());
-            tasks.extend(pairs.into_iter().map(|(v, u)| Task::Merge(v, u)));
-            tasks.extend(triples.into_iter().map(|(a, b, c)| Task::Triple(a, b, c)));
+            tasks = self.tasks_for(cdt, &s);
         } else {
             if self.round == Round::Cluster && !self.round_success {
                 self.weight = (self.weight + 1.0).min(MAX_WEIGHT);
@@ -329,6 +309,47 @@ impl Improver {
         self.queue = tasks;
     }
 
+    /// Remove tasks for `vs`, then merges of each with its Steiner neighbours, then triples
+    /// (paths centred at a point of `vs`), each group shuffled; triples are capped at
+    /// [`TRIPLES_PER_POINT`] per point.
+    fn tasks_for(&mut self, cdt: &Cdt, vs: &[VertexId]) -> Vec<Task> {
+        let mut tasks: Vec<Task> = Vec::new();
+        let live: Vec<VertexId> = vs
+            .iter()
+            .copied()
+            .filter(|&v| cdt.is_vertex(v) && cdt.is_steiner(v))
+            .collect();
+        tasks.extend(live.iter().map(|&v| Task::Remove(v)));
+        let mut pairs: Vec<(VertexId, VertexId)> = Vec::new();
+        let mut triples: Vec<(VertexId, VertexId, VertexId)> = Vec::new();
+        let mut sorted = live.clone();
+        sorted.sort_unstable();
+        for &v in &sorted {
+            let nv = steiner_neighbors(cdt, v);
+            for &u in &nv {
+                pairs.push((v.min(u), v.max(u)));
+            }
+            // Paths u - v - w centred at v.
+            for (i, &u) in nv.iter().enumerate() {
+                for &w in &nv[i + 1..] {
+                    let mut t = [u, v, w];
+                    t.sort_unstable();
+                    triples.push((t[0], t[1], t[2]));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        triples.sort_unstable();
+        triples.dedup();
+        self.shuffle(&mut pairs);
+        self.shuffle(&mut triples);
+        triples.truncate(TRIPLES_PER_POINT * live.len());
+        tasks.extend(pairs.into_iter().map(|(v, u)| Task::Merge(v, u)));
+        tasks.extend(triples.into_iter().map(|(a, b, c)| Task::Triple(a, b, c)));
+        tasks
+    }
+
     /// Removes the points `vs` and re-solves with at most `budget` insertions; keeps the
     /// result only if it is non-obtuse.
     fn try_remove_set(&mut self, cdt: &mut Cdt, vs: &[VertexId], budget: usize) -> bool {
@@ -340,6 +361,7 @@ impl Improver {
             }
         }
         if cdt.obtuse_count() == 0 || self.repair(cdt, &cp, budget) {
+            self.touched = touched_since(cdt, &cp);
             cdt.commit(cp);
             true
         } else {
@@ -385,11 +407,16 @@ impl Improver {
         if budget == 1 {
             return false;
         }
-        // Greedy: best first insertion, then more greedy insertions.
+        // Greedy: best first insertion (random among ties), then more greedy insertions.
         scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        let Some(&(_, _, first)) = scored.first() else {
+        let Some(&(best_cost, _, _)) = scored.first() else {
             return false;
         };
+        let ties = scored
+            .iter()
+            .take_while(|s| s.0 <= best_cost + 1e-9)
+            .count();
+        let first = scored[self.rand_below(ties)].2;
         if !insert_hint(cdt, cands[first].clone(), hint) {
             return false;
         }
@@ -425,21 +452,24 @@ impl Improver {
         }
         cands.sort_by(|a, b| a.0.bit_size().cmp(&b.0.bit_size()).then(a.0.cmp(&b.0)));
         cands.dedup_by(|a, b| a.0 == b.0);
-        let mut best: Option<(f64, u64, usize)> = None;
+        let mut scored: Vec<(f64, usize)> = Vec::new();
         for (i, (p, t)) in cands.iter().enumerate().take(MAX_REPAIR_TRIALS) {
             let inner = cdt.checkpoint();
             if insert_hint(cdt, p.clone(), Some(*t)) {
-                let c = cost(cdt);
-                let key = (c, p.bit_size(), i);
-                if best.is_none_or(|b| key.0 < b.0 - 1e-9) {
-                    best = Some(key);
-                }
+                scored.push((cost(cdt), i));
             }
             cdt.rollback(inner);
         }
-        let Some((_, _, i)) = best else {
+        let Some(best) = scored.iter().map(|s| s.0).min_by(|a, b| a.total_cmp(b)) else {
             return false;
         };
+        // Random among the cheapest (candidates are ordered by bit size).
+        let ties: Vec<usize> = scored
+            .iter()
+            .filter(|s| s.0 <= best + 1e-9)
+            .map(|s| s.1)
+            .collect();
+        let i = ties[self.rand_below(ties.len())];
         let (p, t) = cands[i].clone();
         insert_hint(cdt, p, Some(t))
     }
@@ -490,6 +520,7 @@ impl Improver {
         let ok = (cdt.obtuse_count() == 0 || self.repair(cdt, &cp, budget))
             && (cdt.steiner_count() < before || plateau && cdt.steiner_count() == before);
         if ok {
+            self.touched = touched_since(cdt, &cp);
             cdt.commit(cp);
         } else {
             cdt.rollback(cp);
@@ -512,6 +543,7 @@ impl Improver {
         }
         if cdt.obtuse_count() == 0 {
             // A pure removal works: take it (fewer points).
+            self.touched = touched_since(cdt, &cp);
             cdt.commit(cp);
             return true;
         }
@@ -521,7 +553,10 @@ impl Improver {
             .filter(|&t| cdt.in_region(t))
             .collect();
         let mut cands = hole_candidates(cdt, &hole);
-        cands.retain(|p| *p != old);
+        // Keep coordinates small: no candidate more complicated than the old point (or 64
+        // bits).
+        let cap = old.bit_size().max(64);
+        cands.retain(|p| *p != old && p.bit_size() <= cap);
         let mut cands = tidy(cands);
         self.shuffle(&mut cands);
         let hint = hole.first().copied();
@@ -529,6 +564,7 @@ impl Improver {
             let inner = cdt.checkpoint();
             if insert_hint(cdt, p, hint) && cdt.obtuse_count() == 0 {
                 cdt.commit(inner);
+                self.touched = touched_since(cdt, &cp);
                 cdt.commit(cp);
                 return true;
             }
@@ -537,6 +573,20 @@ impl Improver {
         cdt.rollback(cp);
         false
     }
+}
+
+/// Live Steiner vertices of the region triangles created since `cp`, ascending.
+fn touched_since(cdt: &Cdt, cp: &nonobtuse_cdt::Checkpoint) -> Vec<VertexId> {
+    let mut out: Vec<VertexId> = cdt
+        .created_since(cp)
+        .into_iter()
+        .filter(|&t| cdt.in_region(t))
+        .flat_map(|t| cdt.triangle(t))
+        .filter(|&v| cdt.is_steiner(v))
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 fn live_steiner(cdt: &Cdt, vs: &[VertexId]) -> bool {
