@@ -227,3 +227,66 @@ fn invalid_instance_is_reported_not_panicked() {
     assert!(!r.valid);
     assert_eq!(kinds(&r), [IssueKind::InvalidInstance]);
 }
+
+/// Triangulations of official examples (made once with the CDT crate plus rational centroid
+/// and midpoint Steiner points, then stored): valid, with the triangle count Euler's formula
+/// gives, and every dropped edge that does not lie on a boundary or constraint segment is
+/// caught.
+#[test]
+fn triangulations_of_official_examples() {
+    use nonobtuse_exact::{AngleClass, PolygonPosition, SegmentPosition, angle_at, on_segment};
+    use nonobtuse_model::geom::PolygonLocator;
+    let uids = [
+        "cgshop2025_examples_ortho_10_ff68423e",
+        "cgshop2025_examples_simple-polygon-exterior_10_34daa0f6",
+        "cgshop2025_examples_point-set_40_16c501a5",
+        "cgshop2025_examples_simple-polygon_100_3b35441e",
+    ];
+    for uid in uids {
+        let (inst, sol) = (instance(uid), solution(uid));
+        let r = verify(&inst, &sol);
+        assert!(r.valid, "{uid}: {:#?}", r.errors);
+        assert!(
+            sol.steiner.iter().any(|p| !p.is_integral()),
+            "{uid}: want rational points"
+        );
+        let pts: Vec<_> = inst.points.iter().chain(&sol.steiner).cloned().collect();
+        let locator = PolygonLocator::new(inst.boundary.iter().map(|&i| pts[i].clone()).collect());
+        let on_boundary = pts
+            .iter()
+            .filter(|p| locator.locate(p) == PolygonPosition::Boundary)
+            .count();
+        // A triangulated polygon with V vertices, B of them on its boundary, has 2V − B − 2
+        // triangles.
+        assert_eq!(r.triangles, 2 * pts.len() - on_boundary - 2, "{uid}");
+        for t in &r.obtuse {
+            let [a, b, c] = t.map(|i| &pts[i]);
+            assert!(
+                [angle_at(c, a, b), angle_at(a, b, c), angle_at(b, c, a)]
+                    .contains(&AngleClass::Obtuse),
+                "{uid}: {t:?}"
+            );
+        }
+        if pts.len() > 60 {
+            continue;
+        }
+        let k = inst.boundary.len();
+        let segments: Vec<[usize; 2]> = (0..k)
+            .map(|i| [inst.boundary[i], inst.boundary[(i + 1) % k]])
+            .chain(inst.constraints.iter().copied())
+            .collect();
+        for (pos, e) in sol.edges.iter().enumerate() {
+            let covered = segments.iter().any(|s| {
+                e.iter()
+                    .all(|&v| on_segment(&pts[v], &pts[s[0]], &pts[s[1]]) != SegmentPosition::Off)
+            });
+            let mut cut = sol.clone();
+            cut.edges.remove(pos);
+            assert_eq!(
+                verify(&inst, &cut).valid,
+                covered,
+                "{uid}: dropping edge {e:?}"
+            );
+        }
+    }
+}
