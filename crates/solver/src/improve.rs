@@ -46,7 +46,7 @@ const PLATEAU_P: f64 = 0.05;
 /// Probability that a cluster-round slot tries a relocation instead.
 const RELOCATE_P: f64 = 0.5;
 /// Candidates tried per re-solve of a hole.
-const MAX_HOLE_TRIALS: usize = 48;
+const MAX_HOLE_TRIALS: usize = 96;
 /// Candidates scored per greedy repair insertion.
 const MAX_REPAIR_TRIALS: usize = 40;
 /// Obtuse triangles targeted per greedy repair insertion.
@@ -745,7 +745,7 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
             continue;
         }
         let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
-        let cands = center_candidates(&poly, 10);
+        let cands = center_candidates(&poly, 24);
         let best = cands.first().map(|c| c.0).unwrap_or(0);
         for (v, x) in cands {
             if v == 0 || (v == best && v <= 1) {
