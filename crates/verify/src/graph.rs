@@ -174,22 +174,27 @@ pub(crate) fn build(inst: &Instance, sol: &Solution, errors: &mut Vec<Issue>) ->
         ControlFlow::Continue(())
     });
 
-    // Segments split at their inner points; `on_chain[v]` lists the segments through v.
+    // Segments split at their inner points.
     let mut raw: Vec<Raw> = Vec::new();
-    let mut on_chain: Vec<Vec<usize>> = vec![Vec::new(); total];
     for (si, p) in pieces[..num_segments].iter().enumerate() {
         let chain = along(&pts, p.a, p.b, &inner[si]);
         for w in chain.windows(2) {
             raw.push(Raw::new(w[0], w[1], p.boundary, p.constraint, Vec::new()));
         }
-        for &v in &chain {
-            on_chain[v].push(si);
-        }
     }
+    let mut segment_pieces: Vec<(usize, usize)> = raw.iter().map(Raw::key).collect();
+    segment_pieces.sort_unstable();
     for (pi, p) in pieces.iter().enumerate().skip(num_segments) {
         debug_assert!(p.solution);
-        // Listing a boundary or constraint segment unsplit is harmless: its pieces exist.
-        if !inner[pi].is_empty() && on_chain[p.a].iter().any(|s| on_chain[p.b].contains(s)) {
+        // Listing a boundary or constraint segment unsplit (or any run of collinear segment
+        // pieces) is harmless, as in the official arrangement: the pieces are there already.
+        if !inner[pi].is_empty()
+            && along(&pts, p.a, p.b, &inner[pi]).windows(2).all(|w| {
+                segment_pieces
+                    .binary_search(&(w[0].min(w[1]), w[0].max(w[1])))
+                    .is_ok()
+            })
+        {
             continue;
         }
         for &w in &inner[pi] {

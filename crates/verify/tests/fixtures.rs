@@ -290,3 +290,32 @@ fn triangulations_of_official_examples() {
         }
     }
 }
+
+#[test]
+fn edge_along_collinear_boundary_vertices_is_harmless() {
+    // Boundary 0 (0,0), 1 (2,0), 2 (4,0), 3 (4,4), 4 (0,4): vertex 1 is a straight corner.
+    let inst = nonobtuse_model::parse_instance(
+        r#"{"instance_uid": "c", "num_points": 5, "points_x": [0, 2, 4, 4, 0],
+        "points_y": [0, 0, 0, 4, 4], "region_boundary": [0, 1, 2, 3, 4],
+        "num_constraints": 0, "additional_constraints": []}"#,
+    )
+    .unwrap();
+    let sol = |edges: Vec<[usize; 2]>| Solution {
+        instance_uid: "c".into(),
+        edges,
+        ..Default::default()
+    };
+    // Listing (0, 2), which runs over boundary vertex 1, changes nothing.
+    let r = verify(&inst, &sol(vec![[1, 3], [1, 4], [0, 2]]));
+    assert!(r.valid, "{:?}", r.errors);
+    assert_eq!(r.triangles, 3);
+    // Listing plain boundary edges is harmless too, and a fan from vertex 4 is another valid
+    // triangulation (vertex 1 still splits the bottom edge).
+    let r = verify(&inst, &sol(vec![[1, 3], [1, 4], [0, 2], [3, 4], [1, 2]]));
+    assert!(r.valid, "{:?}", r.errors);
+    let r = verify(&inst, &sol(vec![[1, 4], [4, 2]]));
+    assert!(r.valid && r.triangles == 3, "{:?}", r.errors);
+    // (1, 4) crosses the diagonal (0, 3) at (1, 1).
+    let r = verify(&inst, &sol(vec![[1, 3], [1, 4], [3, 1], [0, 3]]));
+    assert!(kinds(&r).contains(&IssueKind::Crossing), "{:?}", r.errors);
+}
