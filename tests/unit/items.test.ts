@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { BEST_KNOWN, bestKnown } from '../../web/src/data/best_known';
-import { downloadable, formatMs, issueAnchor, issueSpan, newItem, scoreOf } from '../../web/src/state/items';
+import { downloadable, elapsedLabel, formatMs, issueAnchor, issueSpan, newItem, scoreOf } from '../../web/src/state/items';
 import type { InstanceDrawing, Issue, Report } from '../../web/src/worker/protocol';
 import { shouldPost, transferables, SNAPSHOT_INTERVAL_MS, PROGRESS_INTERVAL_MS } from '../../web/src/worker/protocol';
 
@@ -103,5 +103,7 @@ describe('protocol helpers', () => {
     expect(formatMs(250)).toBe('250 ms');
     expect(formatMs(1500)).toBe('1.5 s');
     expect(formatMs(125_000)).toBe('2 min 5 s');
+    expect(elapsedLabel(2400, 8000)).toBe('2.4 / 8.0 s');
+    expect(elapsedLabel(61_000, 120_000)).toBe('1 min 1 s / 2 min 0 s');
   });
 });

@@ -10,7 +10,7 @@ import {
   type Item,
   countsLabel,
   downloadable,
-  formatMs,
+  elapsedLabel,
   issueAnchor,
   issueSpan,
   newItem,
@@ -555,11 +555,11 @@ export class App {
       sc.ratio !== undefined && sc.score !== undefined
         ? `${sc.ratio.toFixed(2)}× · ${sc.score.toFixed(3)}`
         : sc.score !== undefined
-          ? `– · ${sc.score.toFixed(3)}`
+          ? `score ${sc.score.toFixed(3)}`
           : '–',
     );
     set('s-phase', it.view === 'imported' ? 'file' : p ? (it.status === 'paused' ? `${p.phase} (paused)` : p.phase) : statusLabel(it));
-    set('s-elapsed', p ? `${formatMs(p.elapsedMs)} of ${formatMs(it.budgetMs)}` : '–');
+    set('s-elapsed', p ? elapsedLabel(p.elapsedMs, it.budgetMs) : '–');
     const frac =
       it.status === 'verified' || it.status === 'failed' ? 1 : p && it.budgetMs > 0 ? Math.min(1, p.elapsedMs / it.budgetMs) : 0;
     bar.style.width = `${(frac * 100).toFixed(1)}%`;

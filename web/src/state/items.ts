@@ -144,3 +144,9 @@ export function formatMs(ms: number): string {
   const s = Math.round((ms - m * 60_000) / 1000);
   return `${m} min ${s} s`;
 }
+
+/** "2.4 / 8.0 s": running time against the budget, compact enough for the stats grid. */
+export function elapsedLabel(elapsedMs: number, budgetMs: number): string {
+  if (budgetMs < 60_000) return `${(elapsedMs / 1000).toFixed(1)} / ${(budgetMs / 1000).toFixed(1)} s`;
+  return `${formatMs(elapsedMs)} / ${formatMs(budgetMs)}`;
+}
