@@ -10,11 +10,13 @@ bash scripts/setup.sh || { echo "setup failed" >&2; exit 1; }
 
 failed=()
 passed=()
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
 run() {
   local name="$1"; shift
   printf '\n=== %s: %s\n' "$name" "$*"
   local t0=$SECONDS
-  if "$@"; then
+  if "$@" 2>&1 | tee -a "$log"; then
     passed+=("$name")
     printf '=== %s ok (%ss)\n' "$name" "$((SECONDS - t0))"
   else
@@ -40,9 +42,19 @@ else
   run e2e node --test --test-concurrency=1 tests/e2e/
 fi
 
+# One closing line over all runners: cargo test, vitest and node:test.
+clean="$(sed 's/\x1b\[[0-9;]*m//g' "$log")"
+# count LINE_REGEX WORD: adds up "<n> WORD" on the lines matching LINE_REGEX.
+count() { grep -E "$1" <<<"$clean" | grep -oE "[0-9]+ $2" | awk '{s+=$1} END {print s+0}'; }
+node_count() { grep -oE "^# $1 [0-9]+" <<<"$clean" | awk '{s+=$3} END {print s+0}'; }
+n_pass=$(( $(count '^test result:' passed) + $(count '^ *Tests +[0-9]' passed) + $(node_count pass) ))
+n_fail=$(( $(count '^test result:' failed) + $(count '^ *Tests +[0-9]' failed) + $(node_count fail) ))
+
 printf '\n=== stages passed: %s\n' "${passed[*]}"
 if [ ${#failed[@]} -gt 0 ]; then
   printf '=== stages FAILED: %s\n' "${failed[*]}"
+  echo "tests: ${n_pass} passed, $(( n_fail > 0 ? n_fail : 1 )) failed"
   exit 1
 fi
 echo "=== all stages passed"
+echo "tests: ${n_pass} passed, ${n_fail} failed"
