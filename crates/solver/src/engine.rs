@@ -21,6 +21,10 @@ const MAX_TARGETS: usize = 8;
 const LOOKAHEAD_ROOTS: usize = 4;
 /// Follow-up moves evaluated per lookahead root.
 const LOOKAHEAD_CHILDREN: usize = 12;
+/// Returns to an attempt's best state before a full restart.
+const MAX_RESETS: u32 = 4;
+/// Extra improving moves applied in one construction step (for other targets).
+const BATCH: usize = 6;
 /// Cost per bit of a candidate's coordinates (a tie-breaker that keeps numbers small).
 const BIT_WEIGHT: f64 = 0.004;
 
@@ -53,6 +57,10 @@ pub struct Engine {
     /// Fewest obtuse triangles in this attempt, and the construction step it was reached.
     attempt_min: (usize, u64),
     n: usize,
+    /// The state with the fewest obtuse triangles in this attempt.
+    attempt_best: Option<Cdt>,
+    /// Returns to `attempt_best` in this attempt.
+    resets: u32,
     /// Phase B search (remove, merge, triple, cluster moves).
     improver: Improver,
     /// Candidates with more bits than this are skipped (scaled with the input's size).
@@ -113,6 +121,8 @@ impl Engine {
             attempt: 0,
             attempt_min: (usize::MAX, 0),
             n: n as usize,
+            attempt_best: None,
+            resets: 0,
             improver: Improver::new(seed ^ 0x9e37_79b9_7f4a_7c15),
             bit_cap: instance
                 .points
@@ -540,14 +550,29 @@ impl Engine {
         let obt = self.cdt.obtuse_count();
         if obt < self.attempt_min.0 {
             self.attempt_min = (obt, self.construct_steps);
+            self.attempt_best = Some(self.cdt.clone());
         }
         let stall = 40 + self.n as u64 / 2;
         if self.construct_steps - self.attempt_min.1 > stall
             || self.cdt.steiner_count() > 6 * self.n + 100
         {
-            self.restart();
+            if self.resets < MAX_RESETS
+                && let Some(best) = self.attempt_best.clone()
+            {
+                // Go back to this attempt's best state and continue with another strategy.
+                self.resets += 1;
+                self.attempt += 1;
+                self.cdt = best;
+                self.threat.clear();
+                self.changed.clear();
+                self.lookahead = self.attempt % 2 == 1;
+                self.attempt_min.1 = self.construct_steps;
+            } else {
+                self.restart();
+            }
             return;
         }
+        let base = cost_of(&self.cdt);
         let targets = self.targets();
         let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId)> = Vec::new();
         let mut order = 0usize;
@@ -594,7 +619,7 @@ impl Engine {
             }
         }
         // Lookahead on the best few roots.
-        if scored.len() > 1 && self.cdt.obtuse_count() > 1 && self.lookahead {
+        let chosen = if scored.len() > 1 && self.cdt.obtuse_count() > 1 && self.lookahead {
             let roots = scored.len().min(LOOKAHEAD_ROOTS);
             let mut best_i = 0;
             let mut best_v = f64::INFINITY;
@@ -607,11 +632,32 @@ impl Engine {
                     best_i = i;
                 }
             }
-            let (_, _, _, p, qv, _) = scored.swap_remove(best_i);
-            self.apply(p, qv);
+            best_i
         } else {
-            let (_, _, _, p, qv, _) = scored.swap_remove(0);
-            self.apply(p, qv);
+            0
+        };
+        let (_, _, _, p, qv, _) = scored.remove(chosen);
+        let mut used = vec![qv];
+        self.apply(p, qv);
+        // Batch: other clearly improving moves for other targets, re-checked on the new
+        // state (they were scored on the old one).
+        let mut extra = 0;
+        for (c, bits, _, p, qv, hint) in scored {
+            if extra >= BATCH || self.phase != Phase::Construct {
+                break;
+            }
+            if c >= base - 0.5 || used.contains(&qv) {
+                continue;
+            }
+            let now = cost_of(&self.cdt);
+            let Some(c2) = self.trial(&p, hint) else {
+                continue;
+            };
+            if c2 + self.bit_weight() * (bits as f64) < now - 0.5 {
+                used.push(qv);
+                self.apply(p, qv);
+                extra += 1;
+            }
         }
     }
 
@@ -633,6 +679,8 @@ impl Engine {
         self.changed.clear();
         self.lookahead = self.attempt % 2 == 1;
         self.attempt_min = (usize::MAX, self.construct_steps);
+        self.attempt_best = None;
+        self.resets = 0;
         self.phase = if self.cdt.obtuse_count() == 0 {
             Phase::Improve
         } else {
