@@ -41,6 +41,18 @@ struct Entry {
 }
 
 pub fn run(args: Args) -> Result<ExitCode, String> {
+    let single_arg_is_file = args.solutions.is_none()
+        && args.instances.is_file()
+        && !args
+            .instances
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("zip"));
+    if single_arg_is_file {
+        return Err(format!(
+            "{} is a single file: give INSTANCE SOLUTION, or one folder or zip holding both",
+            args.instances.display()
+        ));
+    }
     let sol_path = args
         .solutions
         .clone()

@@ -227,3 +227,15 @@ fn solution_without_its_instance_is_reported() {
     );
     assert_eq!(out.status.code(), Some(1));
 }
+
+#[test]
+fn a_single_plain_file_is_a_usage_error() {
+    let out = nonobtuse(&[&fixtures().join("instances/fixture-square.instance.json")]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("give INSTANCE SOLUTION"),
+        "{}",
+        text(&out.stderr)
+    );
+    no_panic(&out);
+}
