@@ -119,6 +119,31 @@ proptest! {
         prop_assert_eq!(kinds, vec![IssueKind::Crossing]);
     }
 
+    /// An orientation-preserving affine map with big rational coefficients keeps a valid
+    /// triangulation valid with the same triangles: exactness with ~60-digit coordinates.
+    #[test]
+    fn big_rational_affine_images_stay_valid(
+        cols in 1usize..5, rows in 1usize..5,
+        flips in prop::collection::vec(any::<bool>(), 1..10),
+        m in prop::collection::vec((1i64..i64::MAX, 1i64..i64::MAX), 6),
+    ) {
+        let (inst, sol, _) = grid(cols, rows, 7, 3, &flips);
+        let big = |(p, q): (i64, i64)| {
+            let p = BigRational::new(p.into(), q.into());
+            &p * &p * &p
+        };
+        let (a, b, c, d) = (big(m[0]), big(m[1]) / BigRational::from_integer(1000.into()), big(m[2]) / BigRational::from_integer(1000.into()), big(m[3]));
+        // det = a d − b c > 0 with b, c scaled down relative to a, d unless a d is tiny.
+        prop_assume!(&a * &d - &b * &c > BigRational::from_integer(0.into()));
+        let (e, f) = (big(m[4]), big(m[5]));
+        let map = |p: &Point| Point::new(&a * p.x() + &b * p.y() + &e, &c * p.x() + &d * p.y() + &f);
+        let inst2 = Instance { points: inst.points.iter().map(map).collect(), ..inst.clone() };
+        let sol2 = Solution { steiner: sol.steiner.iter().map(map).collect(), ..sol.clone() };
+        let r = verify(&inst2, &sol2);
+        prop_assert!(r.valid, "{:?}", r.errors);
+        prop_assert_eq!(r.triangles, 2 * cols * rows);
+    }
+
     #[test]
     fn random_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
         let text = String::from_utf8_lossy(&bytes);
