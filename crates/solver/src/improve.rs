@@ -160,6 +160,28 @@ enum Round {
 }
 
 /// The improvement search (see the module documentation).
+///
+/// ```
+/// use nonobtuse_cdt::Cdt;
+/// use nonobtuse_exact::Point;
+/// use nonobtuse_solver::improve::{Improver, MoveOutcome};
+/// let square = vec![
+///     Point::from_i64(0, 0),
+///     Point::from_i64(4, 0),
+///     Point::from_i64(4, 4),
+///     Point::from_i64(0, 4),
+/// ];
+/// let mut cdt = Cdt::new(square, &[0, 1, 2, 3], &[]).unwrap();
+/// cdt.insert(Point::from_i64(2, 2)).unwrap(); // a needless Steiner point
+/// let mut improver = Improver::new(7);
+/// for _ in 0..10 {
+///     if improver.step(&mut cdt) == MoveOutcome::Idle {
+///         break; // no Steiner points left
+///     }
+/// }
+/// assert_eq!(cdt.steiner_count(), 0);
+/// assert_eq!(cdt.obtuse_count(), 0);
+/// ```
 pub struct Improver {
     rng: Pcg64Mcg,
     queue: Vec<Task>,
