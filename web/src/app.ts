@@ -378,6 +378,7 @@ export class App {
         item.solution = { json: reply.solutionJson, verified: reply.verified };
         break;
       case 'finished': {
+        item.view = 'solver';
         item.progress = reply.progress;
         item.snapshot = reply.snapshot;
         item.snapshots++;
