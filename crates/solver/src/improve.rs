@@ -405,26 +405,47 @@ impl Improver {
             .into_iter()
             .filter(|&t| cdt.in_region(t))
             .collect();
-        // One point for the whole hole.
-        let mut cands = hole_candidates(cdt, &hole);
-        for t in cdt.obtuse_triangles().into_iter().take(HOLE_LOCAL_TARGETS) {
-            cands.extend(local_candidates(cdt, t));
+        let disks = obtuse_disks(cdt);
+        if budget == 1 && !disks_meet(&disks) {
+            // No point lies in every obtuse triangle's circumdisk: one insertion cannot
+            // destroy them all.
+            return false;
         }
-        let cands = tidy(cands);
         let hint = hole.first().copied();
         let mut scored: Vec<(f64, u64, usize)> = Vec::new();
-        for (i, p) in cands.iter().enumerate().take(MAX_HOLE_TRIALS) {
-            let inner = cdt.checkpoint();
-            if insert_hint(cdt, p.clone(), hint) {
-                if cdt.obtuse_count() == 0 {
-                    cdt.commit(inner);
-                    return true;
+        let mut seen: Vec<Point> = Vec::new();
+        // Stage 0: one point for the whole hole; stage 1: local candidates of a few obtuse
+        // triangles (only generated when stage 0 did not succeed).
+        for stage in 0..2 {
+            let cands = if stage == 0 {
+                tidy(hole_candidates(cdt, &hole))
+            } else {
+                let mut c = Vec::new();
+                for t in cdt.obtuse_triangles().into_iter().take(HOLE_LOCAL_TARGETS) {
+                    c.extend(local_candidates(cdt, t));
                 }
-                if budget > 1 {
-                    scored.push((cost(cdt), p.bit_size(), i));
+                tidy(c)
+            };
+            for p in cands {
+                if seen.len() >= MAX_HOLE_TRIALS {
+                    break;
                 }
+                if seen.contains(&p) || (budget == 1 && !in_all_disks(&p, &disks)) {
+                    continue;
+                }
+                let inner = cdt.checkpoint();
+                if insert_hint(cdt, p.clone(), hint) {
+                    if cdt.obtuse_count() == 0 {
+                        cdt.commit(inner);
+                        return true;
+                    }
+                    if budget > 1 {
+                        scored.push((cost(cdt), p.bit_size(), seen.len()));
+                    }
+                }
+                cdt.rollback(inner);
+                seen.push(p);
             }
-            cdt.rollback(inner);
         }
         if budget == 1 {
             return false;
@@ -439,7 +460,7 @@ impl Improver {
             .take_while(|s| s.0 <= best_cost + 1e-9)
             .count();
         let first = scored[self.rand_below(ties)].2;
-        if !insert_hint(cdt, cands[first].clone(), hint) {
+        if !insert_hint(cdt, seen[first].clone(), hint) {
             return false;
         }
         let mut used = 1;
@@ -595,6 +616,49 @@ impl Improver {
         cdt.rollback(cp);
         false
     }
+}
+
+/// Circumdisks (f64 centre and squared radius) of the obtuse region triangles.
+fn obtuse_disks(cdt: &Cdt) -> Vec<((f64, f64), f64)> {
+    cdt.obtuse_iter()
+        .filter_map(|t| {
+            let [a, b, c] = cdt.triangle_points(t).map(|p| p.to_f64());
+            let (bx, by) = (b.0 - a.0, b.1 - a.1);
+            let (cx, cy) = (c.0 - a.0, c.1 - a.1);
+            let d = 2.0 * (bx * cy - by * cx);
+            if d == 0.0 || !d.is_finite() {
+                return None;
+            }
+            let b2 = bx * bx + by * by;
+            let c2 = cx * cx + cy * cy;
+            let ux = (cy * b2 - by * c2) / d;
+            let uy = (bx * c2 - cx * b2) / d;
+            Some(((a.0 + ux, a.1 + uy), ux * ux + uy * uy))
+        })
+        .collect()
+}
+
+/// Every two disks overlap (with a small relative slack): a necessary condition for one
+/// point to lie in all of them.
+fn disks_meet(disks: &[((f64, f64), f64)]) -> bool {
+    for (i, &(c1, r1)) in disks.iter().enumerate() {
+        for &(c2, r2) in &disks[i + 1..] {
+            let d = ((c1.0 - c2.0).powi(2) + (c1.1 - c2.1).powi(2)).sqrt();
+            let (r1, r2) = (r1.sqrt(), r2.sqrt());
+            if d > (r1 + r2) * (1.0 + 1e-6) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// `p` lies in every disk (closed, with a small relative slack).
+fn in_all_disks(p: &Point, disks: &[((f64, f64), f64)]) -> bool {
+    let (x, y) = p.to_f64();
+    disks
+        .iter()
+        .all(|&(c, r2)| (x - c.0).powi(2) + (y - c.1).powi(2) <= r2 * (1.0 + 1e-6))
 }
 
 /// Live Steiner vertices of the region triangles created since `cp`, ascending.
