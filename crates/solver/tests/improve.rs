@@ -133,6 +133,8 @@ const SMALL: [&str; 5] = [
 
 #[test]
 fn every_step_keeps_a_valid_non_obtuse_state_and_never_adds_points() {
+    let mut tried = [0u64; 5];
+    let mut plateau = 0;
     for (k, uid) in SMALL.iter().enumerate() {
         let inst = challenge(uid);
         let sol = first_feasible(&inst, k as u64);
@@ -145,12 +147,21 @@ fn every_step_keeps_a_valid_non_obtuse_state_and_never_adds_points() {
         let st = imp.stats();
         assert_eq!(st.steps, st.tried.iter().sum::<u64>());
         assert_eq!(st.removed as usize, start - cdt.steiner_count());
+        for (t, n) in tried.iter_mut().zip(st.tried) {
+            *t += n;
+        }
+        plateau += st.plateau.iter().sum::<u64>();
         assert_verified(&inst, &cdt);
         polish(&mut cdt);
         cdt.check_invariants().unwrap();
         assert_eq!(cdt.obtuse_count(), 0);
         assert_verified(&inst, &cdt);
     }
+    // Every kind of move ran under the checks above, and some equal-count moves were taken.
+    for kind in MoveKind::ALL {
+        assert!(tried[kind.index()] > 0, "{} never tried", kind.name());
+    }
+    assert!(plateau > 0);
 }
 
 #[test]
