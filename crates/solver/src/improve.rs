@@ -210,6 +210,17 @@ impl Improver {
         }
     }
 
+    /// Forgets the queued work (keeps the random state and the counters): call it when the
+    /// state was replaced or edited from outside, so the next step starts with a full sweep.
+    pub fn reset(&mut self) {
+        self.queue.clear();
+        self.touched.clear();
+        self.dirty = true;
+        self.round = Round::None;
+        self.round_success = false;
+        self.weight = 2.0;
+    }
+
     /// The counters so far.
     pub fn stats(&self) -> &ImproveStats {
         &self.stats

@@ -215,6 +215,19 @@ fn seeded_runs_are_reproducible() {
     assert_eq!(a.2, b.2);
 }
 
+#[test]
+fn reset_restarts_with_a_sweep_on_a_replaced_state() {
+    let (inst, mut cdt) = square(&[(2, 2)]);
+    let mut imp = Improver::new(3);
+    assert!(matches!(imp.step(&mut cdt), MoveOutcome::Improved { .. }));
+    // A new state with needless points: after reset the sweep removes them.
+    let (_, mut other) = square(&[(2, 2), (2, 0)]);
+    imp.reset();
+    run_checked(&inst, &mut other, &mut imp, 20);
+    assert_eq!(other.steiner_count(), 0);
+    assert_eq!(imp.stats().removed, 3);
+}
+
 fn sorted_steiner(cdt: &Cdt) -> Vec<Point> {
     let mut v: Vec<Point> = cdt
         .steiner_vertices()
