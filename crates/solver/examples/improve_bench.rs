@@ -3,7 +3,10 @@
 //! best known counts.
 //!
 //! `cargo run --release -p nonobtuse-solver --example improve_bench -- [--time S] [--seed N]
-//! [--set FILE] [INSTANCE_FILE_OR_UID...]`
+//! [--set FILE] [--out DIR] [INSTANCE_FILE_OR_UID...]`
+//!
+//! With `--out DIR` each verified improved solution is written to
+//! `DIR/<uid>.solution.json`.
 //!
 //! Without instances it reads `bench/quick-set.txt`. Uids are looked up in
 //! `../shared/instances/challenge/` and best known counts in
@@ -56,6 +59,7 @@ fn main() {
     let mut time_s = 10.0;
     let mut seed = 0u64;
     let mut set: Option<String> = None;
+    let mut out_dir: Option<PathBuf> = None;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -65,6 +69,10 @@ fn main() {
             }
             "--seed" => {
                 seed = args[i + 1].parse().expect("--seed N");
+                args.drain(i..i + 2);
+            }
+            "--out" => {
+                out_dir = Some(PathBuf::from(&args[i + 1]));
                 args.drain(i..i + 2);
             }
             "--set" => {
@@ -148,6 +156,16 @@ fn main() {
         let improved = cdt.steiner_count();
         let out = solution_from_cdt(&cdt, &inst.uid);
         let report = nonobtuse_verify::verify(&inst, &out);
+        if let Some(dir) = &out_dir
+            && report.non_obtuse()
+        {
+            let path = dir.join(format!("{}.solution.json", inst.uid));
+            if let Err(e) = std::fs::create_dir_all(dir)
+                .and_then(|_| std::fs::write(&path, nonobtuse_model::solution_to_json(&out)))
+            {
+                eprintln!("{}: {e}", path.display());
+            }
+        }
         let best = known.get(&inst.uid).copied();
         let st = imp.stats();
         let moves: Vec<String> = MoveKind::ALL
