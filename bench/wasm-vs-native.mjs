@@ -1,0 +1,408 @@
+#!/usr/bin/env node
+// Benchmark: wasm (headless Chromium, Web Worker) vs native CLI, and main-thread responsiveness
+// of the app while it solves. A benchmark, not a test: it prints tables and asserts nothing.
+//
+//   npm run bench:wasm -- [options] [INSTANCE.json ...]
+//   node bench/wasm-vs-native.mjs [options] [INSTANCE.json | UID ...]   (a UID is looked up in --dir)
+//
+// Options (all optional):
+//   --set FILE        instance uids (or paths), one per line, '#' comments; default bench/quick-set.txt
+//                     (ignored when instance files are given, unless --set is given explicitly)
+//   --dir DIR         folder of <uid>.instance.json for --set; default ../shared/instances/challenge
+//   --reps R          repetitions per instance and side, alternating native/wasm; default 3
+//   --time S          solver time budget per run in seconds (native runs use all of it; the wasm
+//                     run stops at the first non-obtuse state); default 3
+//   --seed N          solver seed (same on both sides); default 0
+//   --slice MS        wasm Solver.step slice in ms (the CLI uses 250); default 250
+//   --cli PATH        native binary; default $NONOBTUSE_CLI or ${CARGO_TARGET_DIR:-target}/release/nonobtuse
+//   --no-build        do not run scripts/build-wasm.sh, vite build, cargo build --release -p nonobtuse-cli
+//   --no-compare      skip part 1 (wasm vs native)
+//   --no-responsive   skip part 2 (main-thread long tasks)
+//   --resp FILE|UID   instance for part 2; default the largest (most points) of the set
+//   --resp-time S     budget of the solve watched in part 2; default 5
+//   --speeds LIST     app speed-menu indices for part 2, comma separated; default 3,4
+//                     (3 = "fast (16 ms slices)", the app's default; 4 = "max (60 ms slices)")
+// Env: CHROMIUM_PATH (default /usr/bin/chromium).
+//
+// Part 1 measures the time to the first non-obtuse triangulation as the solver reports it
+// (Progress.first_feasible_ms: solver time from the first step, excluding parsing and the
+// initial CDT), natively via `nonobtuse bench FILE --time S --jobs 1 --seed N` (its `first_s`
+// column; 10 ms resolution) and in the built page dist/bench.html (web/src/bench.worker.ts).
+// Part 2 opens the real app (dist/index.html), loads the instance through the file input, starts
+// the search at the chosen speed and records main-thread long tasks (> 50 ms) with a
+// PerformanceObserver({type: 'longtask', buffered: true}) installed before navigation.
+
+import { execFile, spawnSync } from 'node:child_process';
+import { existsSync, readFileSync } from 'node:fs';
+import { createServer as netServer } from 'node:net';
+import os from 'node:os';
+import { basename, dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { preview } from 'vite';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+
+function usage(msg) {
+  if (msg) console.error(`bench:wasm: ${msg}`);
+  console.error('usage: npm run bench:wasm -- [--set FILE] [--dir DIR] [--reps R] [--time S] [--seed N] [--slice MS]\n' +
+    '  [--cli PATH] [--no-build] [--no-compare] [--no-responsive] [--resp FILE|UID] [--resp-time S] [--speeds 3,4] [FILE ...]');
+  process.exit(2);
+}
+
+function parseArgs(argv) {
+  const o = {
+    set: undefined, dir: join(ROOT, '../shared/instances/challenge'), reps: 3, time: 3, seed: 0, slice: 250,
+    cli: undefined, build: true, compare: true, responsive: true, resp: undefined, respTime: 5, speeds: [3, 4],
+    files: [],
+  };
+  const num = (name, v, { int = false, min = 0 } = {}) => {
+    const x = Number(v);
+    if (v === undefined || !Number.isFinite(x) || x < min || (int && !Number.isInteger(x))) {
+      usage(`${name} needs ${int ? 'an integer' : 'a number'} >= ${min}, got ${v === undefined ? 'nothing' : JSON.stringify(v)}`);
+    }
+    return x;
+  };
+  for (let i = 0; i < argv.length; i++) {
+    const a = argv[i];
+    const next = () => argv[++i];
+    switch (a) {
+      case '--set': o.set = next() ?? usage('--set needs a file'); break;
+      case '--dir': o.dir = next() ?? usage('--dir needs a folder'); break;
+      case '--reps': o.reps = num('--reps', next(), { int: true, min: 1 }); break;
+      case '--time': o.time = num('--time', next(), { min: 0.01 }); break;
+      case '--seed': o.seed = num('--seed', next(), { int: true }); break;
+      case '--slice': o.slice = num('--slice', next(), { min: 1 }); break;
+      case '--cli': o.cli = next() ?? usage('--cli needs a path'); break;
+      case '--no-build': o.build = false; break;
+      case '--no-compare': o.compare = false; break;
+      case '--no-responsive': o.responsive = false; break;
+      case '--resp': o.resp = next() ?? usage('--resp needs a file or uid'); break;
+      case '--resp-time': o.respTime = num('--resp-time', next(), { min: 0.1 }); break;
+      case '--speeds': {
+        const v = next() ?? usage('--speeds needs a list');
+        o.speeds = v.split(',').map((s) => num('--speeds', s.trim(), { int: true }));
+        break;
+      }
+      case '-h': case '--help': usage();
+      default:
+        if (a.startsWith('-')) usage(`unknown option ${a}`);
+        o.files.push(a);
+    }
+  }
+  if (o.set === undefined && o.files.length === 0) o.set = join(ROOT, 'bench/quick-set.txt');
+  o.cli ??= process.env.NONOBTUSE_CLI ?? join(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
+  return o;
+}
+
+function readSet(file, dir) {
+  let text;
+  try {
+    text = readFileSync(file, 'utf8');
+  } catch (e) {
+    usage(`cannot read set file ${file}: ${e.message}`);
+  }
+  return text.split('\n')
+    .map((l) => l.split('#')[0].trim())
+    .filter((l) => l !== '')
+    .map((l) => (l.endsWith('.json') || l.includes('/') ? resolve(l) : join(dir, `${l}.instance.json`)));
+}
+
+function loadInstance(path) {
+  let json;
+  try {
+    json = readFileSync(path, 'utf8');
+  } catch (e) {
+    throw new Error(`cannot read instance ${path}: ${e.message}`);
+  }
+  let data;
+  try {
+    data = JSON.parse(json);
+  } catch (e) {
+    throw new Error(`${path}: not JSON: ${e.message}`);
+  }
+  const uid = typeof data.instance_uid === 'string' ? data.instance_uid : basename(path).replace(/\.instance\.json$/, '');
+  const n = Array.isArray(data.points_x) ? data.points_x.length : Number(data.num_points);
+  return { path, json, uid, n };
+}
+
+function run(cmd, args) {
+  console.error(`[bench:wasm] $ ${cmd} ${args.join(' ')}`);
+  const r = spawnSync(cmd, args, { cwd: ROOT, stdio: 'inherit' });
+  if (r.status !== 0) {
+    console.error(`bench:wasm: \`${cmd} ${args.join(' ')}\` failed (exit ${r.status ?? r.signal})`);
+    process.exit(1);
+  }
+}
+
+async function freePort() {
+  return new Promise((res, rej) => {
+    const s = netServer();
+    s.unref();
+    s.on('error', rej);
+    s.listen(0, '127.0.0.1', () => {
+      const { port } = s.address();
+      s.close(() => res(port));
+    });
+  });
+}
+
+/** One native run: `nonobtuse bench FILE --time S --jobs 1 --seed N`, parsing its table row. */
+function nativeRun(cli, inst, o) {
+  const args = ['bench', inst.path, '--time', String(o.time), '--jobs', '1', '--seed', String(o.seed)];
+  return new Promise((res, rej) => {
+    // Exit status 1 only means "not non-obtuse within the budget"; the row says so.
+    execFile(cli, args, { cwd: ROOT, maxBuffer: 1 << 24 }, (err, stdout, stderr) => {
+      const lines = stdout.split('\n');
+      const header = lines.find((l) => /^type\s+instance\s+n\s+steiner/.test(l));
+      const row = lines.find((l) => l.split(/\s+/)[1] === inst.uid);
+      if (!header || !row) {
+        rej(new Error(`native CLI printed no row for ${inst.uid} (exit ${err?.code ?? 0}):\n${stdout}\n${stderr}`));
+        return;
+      }
+      const cols = header.trim().split(/\s+/);
+      const vals = row.trim().split(/\s+/);
+      const get = (name) => vals[cols.indexOf(name)];
+      const first = get('first_s');
+      res({
+        firstMs: first === '-' || first === undefined ? null : Number(first) * 1000,
+        steiner: get('steiner'),
+        status: get('verified'),
+      });
+    });
+  });
+}
+
+function median(xs) {
+  const v = xs.filter((x) => x !== null && Number.isFinite(x)).sort((a, b) => a - b);
+  if (v.length === 0) return null;
+  const m = v.length >> 1;
+  return v.length % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
+}
+
+function geomean(xs) {
+  const v = xs.filter((x) => x !== null && Number.isFinite(x) && x > 0);
+  if (v.length === 0) return null;
+  return Math.exp(v.reduce((s, x) => s + Math.log(x), 0) / v.length);
+}
+
+const f0 = (x) => (x === null || x === undefined ? '-' : x.toFixed(0));
+const f1 = (x) => (x === null || x === undefined ? '-' : x.toFixed(1));
+const f2 = (x) => (x === null || x === undefined ? '-' : x.toFixed(2));
+
+function table(head, rows) {
+  const w = head.map((h, i) => Math.max(h.length, ...rows.map((r) => String(r[i]).length)));
+  const line = (r) => r.map((c, i) => (i < 1 ? String(c).padEnd(w[i]) : String(c).padStart(w[i]))).join('  ');
+  console.log(line(head));
+  for (const r of rows) console.log(line(r));
+}
+
+async function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+}
+
+async function compare(o, instances, baseUrl, browser) {
+  const page = await browser.newPage();
+  page.on('pageerror', (e) => console.error(`[bench page] page error: ${e.message}`));
+  await page.goto(`${baseUrl}bench.html`);
+  const version = await page.evaluate(() => window.benchReady);
+  console.log(`wasm module: ${version}; native: ${o.cli}`);
+  console.log(`budget ${o.time} s per run, seed ${o.seed}, ${o.reps} rep(s), order native,wasm on odd reps and wasm,native on even reps`);
+  console.log('');
+  const res = instances.map(() => ({ native: [], wasm: [], setup: [], nativeStatus: '', wasmObtuse: null }));
+  const wasmRun = async (inst, r) => {
+    const x = await page.evaluate(
+      ([json, opts]) => window.benchSolve(json, opts),
+      [inst.json, { seed: o.seed, timeLimitMs: o.time * 1000, sliceMs: o.slice }],
+    );
+    r.wasm.push(x.firstFeasibleMs);
+    r.setup.push(x.setupMs);
+    r.wasmObtuse = x.obtuse;
+  };
+  const nativeOne = async (inst, r) => {
+    const x = await nativeRun(o.cli, inst, o);
+    r.native.push(x.firstMs);
+    r.nativeStatus = x.status;
+  };
+  for (let rep = 0; rep < o.reps; rep++) {
+    for (let i = 0; i < instances.length; i++) {
+      const inst = instances[i];
+      const r = res[i];
+      if (rep % 2 === 0) {
+        await nativeOne(inst, r);
+        await wasmRun(inst, r);
+      } else {
+        await wasmRun(inst, r);
+        await nativeOne(inst, r);
+      }
+      console.error(`[bench:wasm] rep ${rep + 1}/${o.reps} ${inst.uid}: native ${f0(r.native.at(-1))} ms, wasm ${f1(r.wasm.at(-1))} ms`);
+    }
+  }
+  await page.close();
+  const rows = [];
+  const ratios = [];
+  for (let i = 0; i < instances.length; i++) {
+    const inst = instances[i];
+    const r = res[i];
+    const nm = median(r.native);
+    const wm = median(r.wasm);
+    // The CLI prints first_s with 2 decimals: below ~50 ms the native figure is too coarse.
+    const coarse = nm !== null && nm < 50;
+    const ratio = nm !== null && wm !== null && nm > 0 ? wm / nm : null;
+    if (ratio !== null && !coarse) ratios.push(ratio);
+    const missing = r.native.filter((x) => x === null).length + r.wasm.filter((x) => x === null).length;
+    rows.push([
+      inst.uid, inst.n, f0(nm), f1(wm),
+      ratio === null ? '-' : `${f2(ratio)}${coarse ? '*' : ''}`,
+      f1(median(r.setup)),
+      missing ? `${missing} run(s) found none` : 'ok',
+    ]);
+  }
+  table(['instance', 'n', 'native_ms', 'wasm_ms', 'wasm/native', 'wasm_setup_ms', 'first non-obtuse'], rows);
+  console.log('');
+  console.log('native_ms, wasm_ms: median time to the first non-obtuse triangulation (solver clock, construction excluded)');
+  console.log('wasm_setup_ms: median `new Solver()` (parse + initial CDT) in the worker, not included in wasm_ms');
+  console.log('* native median < 50 ms: the CLI prints 10 ms steps, ratio unreliable and left out of the summary');
+  const med = median(ratios);
+  const geo = geomean(ratios);
+  console.log(`summary over ${ratios.length} instance(s): median ratio ${f2(med)}, geometric mean ratio ${f2(geo)}  (target: <= 1.5)`);
+}
+
+async function responsive(o, inst, baseUrl, browser, speed) {
+  const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+  const page = await context.newPage();
+  page.on('pageerror', (e) => console.error(`[app page] page error: ${e.message}`));
+  await page.addInitScript(() => {
+    window.__longtasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration, name: e.name });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+  await page.goto(baseUrl);
+  await page.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+  await page.setInputFiles('#file-input', [inst.path]);
+  const li = `#instances li[data-uid="${inst.uid}"]`;
+  await page.waitForSelector(li);
+  await page.click(li);
+  await page.waitForFunction((u) => document.getElementById('canvas')?.dataset.uid === u, inst.uid);
+  await page.fill('#budget', String(o.respTime));
+  await page.fill('#seed', String(o.seed));
+  await page.selectOption('#speed', { index: speed });
+  const speedLabel = await page.$eval('#speed', (s) => s.options[s.selectedIndex]?.textContent ?? '');
+  // Long tasks up to here (page load, file parsing) are reported apart from the solve.
+  const t0 = await page.evaluate(() => performance.now());
+  await page.click('#start');
+  await page.waitForFunction(
+    (sel) => ['verified', 'failed', 'error'].includes(document.querySelector(sel)?.getAttribute('data-status') ?? ''),
+    li,
+    { timeout: (o.respTime + 60) * 1000, polling: 200 },
+  );
+  // Let the final draw and verification land.
+  await page.waitForTimeout(500);
+  const out = await page.evaluate((start) => {
+    const all = window.__longtasks;
+    const during = all.filter((t) => t.start + t.duration >= start);
+    return {
+      before: all.length - during.length,
+      beforeMax: Math.max(0, ...all.filter((t) => t.start + t.duration < start).map((t) => t.duration)),
+      during,
+      observedMs: performance.now() - start,
+      snapshots: Number(document.getElementById('canvas')?.dataset.snapshots ?? 0),
+      status: document.querySelector('#instances li.selected, #instances li[aria-selected="true"]')?.getAttribute('data-status') ?? '',
+    };
+  }, t0);
+  const status = await page.getAttribute(li, 'data-status');
+  await context.close();
+  const d = out.during.map((t) => t.duration);
+  return {
+    speed: `${speed} ${speedLabel}`,
+    count: d.length,
+    longest: d.length ? Math.max(...d) : 0,
+    total: d.reduce((s, x) => s + x, 0),
+    observedMs: out.observedMs,
+    snapshots: out.snapshots,
+    status,
+    before: out.before,
+    beforeMax: out.beforeMax,
+    list: out.during,
+  };
+}
+
+async function main() {
+  const o = parseArgs(process.argv.slice(2));
+  const asPath = (f) => (f.endsWith('.json') || f.includes('/') ? resolve(f) : join(o.dir, `${f}.instance.json`));
+  const paths = [...o.files.map(asPath), ...(o.set ? readSet(o.set, o.dir) : [])];
+  let instances;
+  try {
+    instances = paths.map(loadInstance);
+  } catch (e) {
+    usage(e.message);
+  }
+  if (o.build) {
+    run('bash', ['scripts/build-wasm.sh']);
+    run('npx', ['vite', 'build', '--logLevel', 'warn']);
+    run('cargo', ['build', '--release', '--quiet', '-p', 'nonobtuse-cli']);
+  }
+  if (o.compare && !existsSync(o.cli)) usage(`native CLI not found at ${o.cli} (build it, or pass --cli PATH)`);
+  if (!existsSync(join(ROOT, 'dist/bench.html'))) usage('dist/bench.html is missing: run without --no-build (or npx vite build)');
+
+  const cpus = os.cpus();
+  console.log('# nonobtuse bench:wasm — wasm (Chromium worker) vs native CLI, and main-thread long tasks');
+  console.log(`# ${new Date().toISOString()}  ${os.hostname()}  ${cpus.length} core(s) ${cpus[0]?.model ?? ''}`);
+  console.log(`# load average at start ${os.loadavg().map((x) => x.toFixed(2)).join(' ')}; machine is SHARED (2 cores, other jobs running): figures are noisy`);
+  console.log(`# node ${process.version}; chromium ${process.env.CHROMIUM_PATH ?? '/usr/bin/chromium'}; ${instances.length} instance(s)`);
+  console.log('');
+
+  const port = await freePort();
+  const server = await preview({
+    configFile: join(ROOT, 'vite.config.ts'),
+    root: join(ROOT, 'web'),
+    logLevel: 'warn',
+    preview: { port, strictPort: true, host: '127.0.0.1' },
+  });
+  const baseUrl = `http://127.0.0.1:${port}/`;
+  const browser = await launch();
+  try {
+    if (o.compare) {
+      console.log('## 1. time to first non-obtuse triangulation: native vs wasm');
+      await compare(o, instances, baseUrl, browser);
+      console.log('');
+    }
+    if (o.responsive) {
+      let inst;
+      if (o.resp === undefined) {
+        inst = instances.reduce((a, b) => (b.n > a.n ? b : a));
+      } else if (o.resp.endsWith('.json') || o.resp.includes('/')) {
+        inst = loadInstance(resolve(o.resp));
+      } else {
+        inst = instances.find((i) => i.uid === o.resp) ?? loadInstance(join(o.dir, `${o.resp}.instance.json`));
+      }
+      console.log(`## 2. main thread while the app solves (animated): ${inst.uid} (n=${inst.n}), budget ${o.respTime} s, seed ${o.seed}`);
+      const rows = [];
+      const details = [];
+      for (const speed of o.speeds) {
+        const r = await responsive(o, inst, baseUrl, browser, speed);
+        rows.push([r.speed, r.count, f1(r.longest), f1(r.total), f0(r.observedMs), r.snapshots, r.status ?? '', `${r.before} (max ${f1(r.beforeMax)})`]);
+        if (r.list.length) details.push(`speed ${r.speed}: ${r.list.slice(0, 12).map((t) => `${f0(t.duration)} ms @${f0(t.start)}`).join(', ')}${r.list.length > 12 ? ', …' : ''}`);
+      }
+      table(['speed', 'long_tasks', 'longest_ms', 'sum_ms', 'observed_ms', 'snapshots_drawn', 'result', 'before_start'], rows);
+      console.log('');
+      console.log('long tasks: main-thread tasks > 50 ms from Start until the result is shown (target: none)');
+      console.log('before_start: long tasks during page load and file parsing (not part of the target)');
+      for (const d of details) console.log(d);
+    }
+  } finally {
+    await browser.close();
+    await new Promise((r) => server.httpServer.close(() => r()));
+  }
+}
+
+main().catch((e) => {
+  console.error(`bench:wasm: ${e.stack ?? e}`);
+  process.exit(1);
+});
