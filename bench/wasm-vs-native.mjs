@@ -22,6 +22,7 @@
 //   --resp-time S     budget of the solve watched in part 2; default 5
 //   --speeds LIST     app speed-menu indices for part 2, comma separated; default 3,4
 //                     (3 = "fast (16 ms slices)", the app's default; 4 = "max (60 ms slices)")
+//   --no-trace        part 2 without a Chromium trace (no main-thread CPU time / breakdown columns)
 // Env: CHROMIUM_PATH (default /usr/bin/chromium).
 //
 // Part 1 measures the time to the first non-obtuse triangulation as the solver reports it
@@ -30,10 +31,12 @@
 // column; 10 ms resolution) and in the built page dist/bench.html (web/src/bench.worker.ts).
 // Part 2 opens the real app (dist/index.html), loads the instance through the file input, starts
 // the search at the chosen speed and records main-thread long tasks (> 50 ms) with a
-// PerformanceObserver({type: 'longtask', buffered: true}) installed before navigation.
+// PerformanceObserver({type: 'longtask', buffered: true}) installed before navigation. A Chromium
+// trace of the same run adds, per long task, the main thread's own CPU time (wall time minus time
+// the thread was descheduled, e.g. by other processes on a shared machine) and what the task did.
 
 import { execFile, spawnSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { createServer as netServer } from 'node:net';
 import os from 'node:os';
 import { basename, dirname, join, resolve } from 'node:path';
@@ -53,7 +56,7 @@ function usage(msg) {
 function parseArgs(argv) {
   const o = {
     set: undefined, dir: join(ROOT, '../shared/instances/challenge'), reps: 3, time: 3, seed: 0, slice: 250,
-    cli: undefined, build: true, compare: true, responsive: true, resp: undefined, respTime: 5, speeds: [3, 4],
+    cli: undefined, build: true, compare: true, responsive: true, resp: undefined, respTime: 5, speeds: [3, 4], trace: true,
     files: [],
   };
   const num = (name, v, { int = false, min = 0 } = {}) => {
@@ -77,6 +80,7 @@ function parseArgs(argv) {
       case '--no-build': o.build = false; break;
       case '--no-compare': o.compare = false; break;
       case '--no-responsive': o.responsive = false; break;
+      case '--no-trace': o.trace = false; break;
       case '--resp': o.resp = next() ?? usage('--resp needs a file or uid'); break;
       case '--resp-time': o.respTime = num('--resp-time', next(), { min: 0.1 }); break;
       case '--speeds': {
@@ -296,6 +300,14 @@ async function responsive(o, inst, baseUrl, browser, speed) {
   const speedLabel = await page.$eval('#speed', (s) => s.options[s.selectedIndex]?.textContent ?? '');
   // Long tasks up to here (page load, file parsing) are reported apart from the solve.
   const t0 = await page.evaluate(() => performance.now());
+  const traceDir = o.trace ? mkdtempSync(join(os.tmpdir(), 'bench-wasm-')) : undefined;
+  const traceFile = traceDir && join(traceDir, 'trace.json');
+  if (traceFile) {
+    await browser.startTracing(page, {
+      path: traceFile,
+      categories: ['toplevel', 'devtools.timeline', 'disabled-by-default-devtools.timeline', 'blink', 'cc'],
+    });
+  }
   await page.click('#start');
   await page.waitForFunction(
     (sel) => ['verified', 'failed', 'error'].includes(document.querySelector(sel)?.getAttribute('data-status') ?? ''),
@@ -317,6 +329,16 @@ async function responsive(o, inst, baseUrl, browser, speed) {
     };
   }, t0);
   const status = await page.getAttribute(li, 'data-status');
+  let trace;
+  if (traceFile) {
+    await browser.stopTracing();
+    try {
+      trace = analyseTrace(JSON.parse(readFileSync(traceFile, 'utf8')));
+    } catch (e) {
+      console.error(`[bench:wasm] cannot read the trace: ${e.message}`);
+    }
+    rmSync(traceDir, { recursive: true, force: true });
+  }
   await context.close();
   const d = out.during.map((t) => t.duration);
   return {
@@ -330,6 +352,55 @@ async function responsive(o, inst, baseUrl, browser, speed) {
     before: out.before,
     beforeMax: out.beforeMax,
     list: out.during,
+    trace,
+  };
+}
+
+/** Long main-thread tasks in a Chromium trace: wall vs thread CPU time and what they did. */
+function analyseTrace(json) {
+  const ev = Array.isArray(json) ? json : json.traceEvents;
+  const mains = new Set();
+  for (const e of ev) {
+    if (e.ph === 'M' && e.name === 'thread_name' && e.args?.name === 'CrRendererMain') mains.add(`${e.pid}:${e.tid}`);
+  }
+  const onMain = ev.filter((e) => e.ph === 'X' && mains.has(`${e.pid}:${e.tid}`));
+  let top = onMain.filter((e) => e.name === 'ThreadControllerImpl::RunTask');
+  if (top.length === 0) top = onMain.filter((e) => e.name === 'RunTask');
+  const long = top.filter((e) => e.dur > 50_000);
+  const ms = (us) => us / 1000;
+  const parts = { frame: 0, rafJs: 0, commit: 0, layout: 0, message: 0 };
+  let cpuMax = 0;
+  let cpuOver = 0;
+  let cpuSum = 0;
+  for (const t of long) {
+    const cpu = t.tdur ?? t.dur;
+    cpuMax = Math.max(cpuMax, cpu);
+    cpuSum += cpu;
+    if (cpu > 50_000) cpuOver++;
+    const key = `${t.pid}:${t.tid}`;
+    const inside = onMain.filter((e) => e !== t && `${e.pid}:${e.tid}` === key && e.ts >= t.ts && e.ts + (e.dur ?? 0) <= t.ts + t.dur);
+    if (inside.some((e) => e.name === 'ProxyMain::BeginMainFrame')) parts.frame++;
+    for (const e of inside) {
+      if (e.name === 'FireAnimationFrame') parts.rafJs += e.dur;
+      else if (e.name === 'Commit') parts.commit += e.dur;
+      else if (e.name === 'Layout') parts.layout += e.dur;
+      else if (e.name === 'HandlePostMessage' || (e.name === 'FunctionCall' && /onmessage/.test(e.args?.data?.functionName ?? ''))) parts.message += e.dur;
+    }
+  }
+  const frames = onMain.filter((e) => e.name === 'ProxyMain::BeginMainFrame');
+  return {
+    long: long.length,
+    cpuMax: ms(cpuMax),
+    cpuOver,
+    wallSum: ms(long.reduce((a, t) => a + t.dur, 0)),
+    cpuSum: ms(cpuSum),
+    frames: parts.frame,
+    rafJs: ms(parts.rafJs),
+    commit: ms(parts.commit),
+    layout: ms(parts.layout),
+    message: ms(parts.message),
+    allFrames: frames.length,
+    frameCpuMax: ms(Math.max(0, ...frames.map((f) => f.tdur ?? f.dur))),
   };
 }
 
@@ -385,13 +456,30 @@ async function main() {
       console.log(`## 2. main thread while the app solves (animated): ${inst.uid} (n=${inst.n}), budget ${o.respTime} s, seed ${o.seed}`);
       const rows = [];
       const details = [];
+      const results = [];
       for (const speed of o.speeds) {
         const r = await responsive(o, inst, baseUrl, browser, speed);
+        results.push(r);
         rows.push([r.speed, r.count, f1(r.longest), f1(r.total), f0(r.observedMs), r.snapshots, r.status ?? '', `${r.before} (max ${f1(r.beforeMax)})`]);
         if (r.list.length) details.push(`speed ${r.speed}: ${r.list.slice(0, 12).map((t) => `${f0(t.duration)} ms @${f0(t.start)}`).join(', ')}${r.list.length > 12 ? ', …' : ''}`);
       }
       table(['speed', 'long_tasks', 'longest_ms', 'sum_ms', 'observed_ms', 'snapshots_drawn', 'result', 'before_start'], rows);
       console.log('');
+      const traced = results.filter((r) => r.trace);
+      if (traced.length) {
+        console.log('Chromium trace of the same runs (main thread, tasks > 50 ms wall time):');
+        table(
+          ['speed', 'long_tasks', 'wall_sum_ms', 'cpu_sum_ms', 'max_cpu_ms', 'cpu>50ms', 'frames', 'raf_js_ms', 'commit_ms', 'layout_ms', 'onmessage_ms', 'max_frame_cpu_ms'],
+          traced.map((r) => {
+            const t = r.trace;
+            return [r.speed, t.long, f0(t.wallSum), f0(t.cpuSum), f1(t.cpuMax), t.cpuOver, `${t.frames}/${t.long}`, f0(t.rafJs), f0(t.commit), f0(t.layout), f0(t.message), f1(t.frameCpuMax)];
+          }),
+        );
+        console.log('cpu: the main thread\'s own CPU time in those tasks (wall - cpu = time descheduled by other load)');
+        console.log('frames: long tasks that are rendering frames; raf_js: requestAnimationFrame callbacks (canvas draw, UI update);');
+        console.log('commit: frame commit incl. software canvas raster (--disable-gpu); max_frame_cpu: costliest frame of the whole run, CPU');
+        console.log('');
+      }
       console.log('long tasks: main-thread tasks > 50 ms from Start until the result is shown (target: none)');
       console.log('before_start: long tasks during page load and file parsing (not part of the target)');
       for (const d of details) console.log(d);
