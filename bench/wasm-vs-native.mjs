@@ -95,7 +95,7 @@ function parseArgs(argv) {
     }
   }
   if (o.set === undefined && o.files.length === 0) o.set = join(ROOT, 'bench/quick-set.txt');
-  o.cli ??= process.env.NONOBTUSE_CLI ?? join(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
+  o.cli ??= process.env.NONOBTUSE_CLI ?? resolve(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
   return o;
 }
 
@@ -216,7 +216,7 @@ async function compare(o, instances, baseUrl, browser) {
   await page.goto(`${baseUrl}bench.html`);
   const version = await page.evaluate(() => window.benchReady);
   console.log(`wasm module: ${version}; native: ${o.cli}`);
-  console.log(`budget ${o.time} s per run, seed ${o.seed}, ${o.reps} rep(s), order native,wasm on odd reps and wasm,native on even reps`);
+  console.log(`budget ${o.time} s per run, seed ${o.seed}, ${o.reps} rep(s), order native,wasm on odd reps and wasm,native on even reps; one untimed wasm warm-up solve`);
   console.log('');
   const res = instances.map(() => ({ native: [], wasm: [], setup: [], nativeStatus: '', wasmObtuse: null }));
   const wasmRun = async (inst, r) => {
@@ -233,6 +233,12 @@ async function compare(o, instances, baseUrl, browser) {
     r.native.push(x.firstMs);
     r.nativeStatus = x.status;
   };
+  // One untimed solve first, so that V8 has compiled the module's hot code with its optimising
+  // tier (the native binary is compiled ahead of time).
+  await page.evaluate(
+    ([json, opts]) => window.benchSolve(json, opts),
+    [instances[0].json, { seed: o.seed, timeLimitMs: Math.min(o.time, 1) * 1000, sliceMs: o.slice }],
+  );
   for (let rep = 0; rep < o.reps; rep++) {
     for (let i = 0; i < instances.length; i++) {
       const inst = instances[i];
@@ -272,6 +278,7 @@ async function compare(o, instances, baseUrl, browser) {
   console.log('native_ms, wasm_ms: median time to the first non-obtuse triangulation (solver clock, construction excluded)');
   console.log('wasm_setup_ms: median `new Solver()` (parse + initial CDT) in the worker, not included in wasm_ms');
   console.log('* native median < 50 ms: the CLI prints 10 ms steps, ratio unreliable and left out of the summary');
+  console.log(`found none: runs with no non-obtuse state within --time ${o.time} s; medians are over the other runs`);
   const med = median(ratios);
   const geo = geomean(ratios);
   console.log(`summary over ${ratios.length} instance(s): median ratio ${f2(med)}, geometric mean ratio ${f2(geo)}  (target: <= 1.5)`);
