@@ -141,17 +141,18 @@ struct Row {
 }
 
 impl Row {
-    fn score(&self) -> f64 {
+    /// CG:SHOP score against the best known count; `None` for a non-obtuse solution
+    /// without a best-known count.
+    fn score(&self) -> Option<f64> {
         match (self.ok, self.obtuse, self.steiner, self.best) {
-            (true, Some(0), Some(k), Some(b)) => {
-                if k == 0 {
-                    1.0
-                } else {
-                    0.5 + 0.5 * (b as f64 / k as f64).min(1.0)
-                }
-            }
-            (true, Some(o), _, _) if o > 0 => 0.5 * 0.97f64.powi(o as i32),
-            _ => 0.0,
+            (true, Some(0), Some(k), Some(b)) => Some(if k == 0 {
+                1.0
+            } else {
+                0.5 + 0.5 * (b as f64 / k as f64).min(1.0)
+            }),
+            (true, Some(0), _, None) => None,
+            (true, Some(o), _, _) if o > 0 => Some(0.5 * 0.97f64.powi(o as i32)),
+            _ => Some(0.0),
         }
     }
 }
@@ -211,7 +212,7 @@ fn print_total(label: &str, rows: &[&Row]) {
     let steiner: usize = rows.iter().filter_map(|r| r.steiner).sum();
     let best: usize = rows.iter().filter_map(|r| r.best).sum();
     let ok = rows.iter().filter(|r| r.ok && r.obtuse == Some(0)).count();
-    let score: f64 = rows.iter().map(|r| r.score()).sum();
+    let score: f64 = rows.iter().filter_map(|r| r.score()).sum();
     let mut firsts: Vec<f64> = rows.iter().filter_map(|r| r.first_ms).collect();
     let max_first = firsts
         .iter()
@@ -325,7 +326,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             _ => "-".into(),
         };
         println!(
-            "{:<28} {:<45} {:>5} {:>7} {:>6} {:>6} {:>8} {:>8.2} {:<10} {:>6.3}",
+            "{:<28} {:<45} {:>5} {:>7} {:>6} {:>6} {:>8} {:>8.2} {:<10} {:>6}",
             r.family,
             r.uid,
             r.n,
@@ -336,6 +337,8 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             r.total_ms / 1000.0,
             r.status,
             r.score()
+                .map(|s| format!("{s:.3}"))
+                .unwrap_or_else(|| "-".into())
         );
         if !(r.ok && r.obtuse == Some(0)) {
             failed = true;
@@ -385,10 +388,12 @@ mod tests {
             status: String::new(),
             ok: true,
         };
-        assert!((r.score() - 0.75).abs() < 1e-12);
+        assert!((r.score().unwrap() - 0.75).abs() < 1e-12);
+        r.best = None;
+        assert_eq!(r.score(), None);
         r.obtuse = Some(2);
-        assert!((r.score() - 0.5 * 0.97 * 0.97).abs() < 1e-12);
+        assert!((r.score().unwrap() - 0.5 * 0.97 * 0.97).abs() < 1e-12);
         r.ok = false;
-        assert_eq!(r.score(), 0.0);
+        assert_eq!(r.score(), Some(0.0));
     }
 }
