@@ -26,6 +26,14 @@ function $(id: string): HTMLElement {
   return el;
 }
 
+/** Sets an element's text only when it differs (an unchanged write still invalidates layout). */
+function setText(e: HTMLElement, text: string): void {
+  if (e.textContent !== text) e.textContent = text;
+}
+
+/** Minimum interval between two stats/list refreshes driven by progress messages alone (≤ 4 per second). */
+const UI_INTERVAL_MS = 250;
+
 function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls?: string, text?: string): HTMLElementTagNameMap[K] {
   const e = document.createElement(tag);
   if (cls) e.className = cls;
@@ -71,6 +79,9 @@ export class App {
   private readonly rpc: WorkerRpc;
   private paceIndex = 3;
   private uiFrame = 0;
+  private uiTimer: ReturnType<typeof setTimeout> | undefined;
+  private lastUi = 0;
+  private readonly pendingRows = new Set<Item>();
 
   constructor() {
     this.renderer = new Renderer($('canvas') as HTMLCanvasElement);
@@ -288,8 +299,9 @@ export class App {
     if (!row) return;
     row.li.classList.toggle('selected', item === this.selected);
     row.li.dataset['status'] = item.status;
-    row.status.textContent = statusLabel(item);
-    row.status.className = `status ${item.status}`;
+    setText(row.status, statusLabel(item));
+    const statusClass = `status ${item.status}`;
+    if (row.status.className !== statusClass) row.status.className = statusClass;
     const p = item.progress;
     const best = scoreOf(item.uid, undefined, undefined).best;
     const parts: string[] = [];
@@ -305,15 +317,17 @@ export class App {
     if (item.imported && item.view === 'imported') {
       parts.push(item.imported.verified.report.valid ? 'file: valid' : 'file: INVALID');
     }
-    row.meta.textContent = parts.join(' · ');
+    setText(row.meta, parts.join(' · '));
     const frac =
       item.status === 'verified' || item.status === 'failed'
         ? 1
         : p && item.budgetMs > 0
           ? Math.min(1, p.elapsedMs / item.budgetMs)
           : 0;
-    row.bar.style.width = `${(frac * 100).toFixed(1)}%`;
-    row.bar.className = item.status === 'verified' ? 'done' : '';
+    const width = `${(frac * 100).toFixed(1)}%`;
+    if (row.bar.style.width !== width) row.bar.style.width = width;
+    const barClass = item.status === 'verified' ? 'done' : '';
+    if (row.bar.className !== barClass) row.bar.className = barClass;
   }
 
   private select(item: Item, refit: boolean): void {
@@ -365,6 +379,7 @@ export class App {
   private onJobReply(jobId: number, reply: Reply): void {
     const item = this.itemOfJob(jobId);
     if (!item) return;
+    const prevStatus = item.status;
     switch (reply.type) {
       case 'progress':
         item.progress = reply.progress;
@@ -405,11 +420,31 @@ export class App {
       default:
         return;
     }
+    if (reply.type === 'progress' && item.status === prevStatus) {
+      // Plain progress: refresh the text at most a few times per second (the canvas still
+      // follows every snapshot).
+      this.throttledUi(item);
+      if (item === this.selected) this.redraw(false);
+      return;
+    }
     this.updateRow(item);
     if (item === this.selected) {
       this.redraw(false);
       this.scheduleUi();
     }
+  }
+
+  private throttledUi(item: Item): void {
+    this.pendingRows.add(item);
+    if (this.uiTimer !== undefined) return;
+    const wait = Math.max(0, this.lastUi + UI_INTERVAL_MS - performance.now());
+    this.uiTimer = setTimeout(() => {
+      this.uiTimer = undefined;
+      this.lastUi = performance.now();
+      for (const it of this.pendingRows) this.updateRow(it);
+      if (this.selected && this.pendingRows.has(this.selected)) this.scheduleUi();
+      this.pendingRows.clear();
+    }, wait);
   }
 
   private onCrash(jobId: number | undefined, message: string): void {
@@ -534,9 +569,7 @@ export class App {
 
   private updateStats(): void {
     const it = this.selected;
-    const set = (id: string, text: string): void => {
-      $(id).textContent = text;
-    };
+    const set = (id: string, text: string): void => setText($(id), text);
     const bar = $('bar');
     if (!it) {
       for (const id of ['s-obtuse', 's-steiner', 's-best', 's-ratio', 's-phase', 's-elapsed']) set(id, '–');
@@ -563,8 +596,10 @@ export class App {
     set('s-elapsed', p ? elapsedLabel(p.elapsedMs, it.budgetMs) : '–');
     const frac =
       it.status === 'verified' || it.status === 'failed' ? 1 : p && it.budgetMs > 0 ? Math.min(1, p.elapsedMs / it.budgetMs) : 0;
-    bar.style.width = `${(frac * 100).toFixed(1)}%`;
-    bar.className = it.status === 'verified' ? 'bar done' : it.status === 'failed' || it.status === 'error' ? 'bar failed' : 'bar';
+    const width = `${(frac * 100).toFixed(1)}%`;
+    if (bar.style.width !== width) bar.style.width = width;
+    const barClass = it.status === 'verified' ? 'bar done' : it.status === 'failed' || it.status === 'error' ? 'bar failed' : 'bar';
+    if (bar.className !== barClass) bar.className = barClass;
   }
 
   private viewed(): { verified: Verified; label: string } | undefined {
@@ -580,16 +615,18 @@ export class App {
     const list = $('issues');
     const it = this.selected;
     const v = this.viewed();
-    list.textContent = '';
+    if (list.firstChild) list.textContent = '';
     if (!it || !v) {
       verdict.className = 'verdict muted';
       verdict.dataset['state'] = 'none';
-      verdict.textContent =
+      setText(
+        verdict,
         it?.status === 'error'
           ? `Error: ${it.error ?? 'unknown'}`
           : it && (it.status === 'running' || it.status === 'paused' || it.status === 'queued')
             ? 'The best solution is verified when the search ends (or is paused).'
-            : 'Nothing verified yet.';
+            : 'Nothing verified yet.',
+      );
       return;
     }
     const r = v.verified.report;
@@ -658,6 +695,7 @@ export class App {
         numInput: s.numInput,
         triangles: s.triangles,
         obtuse: s.obtuse,
+        constrained: s.constrainedEdges,
         changed: it.status === 'verified' || it.status === 'failed' ? new Uint32Array() : s.changed,
       };
       const p = it.progress;
@@ -683,8 +721,8 @@ export class App {
       mesh,
       markers,
     };
-    $('view-title').textContent = it.uid;
-    $('view-sub').textContent = sub;
+    setText($('view-title'), it.uid);
+    setText($('view-sub'), sub);
     canvas.dataset['uid'] = it.uid;
     canvas.dataset['snapshots'] = String(it.snapshots);
     canvas.dataset['mesh'] = mesh ? meshDigest(mesh) : '';

@@ -3,6 +3,7 @@
 // transform when zoomed in). Pan by dragging, zoom to the pointer with the wheel.
 
 import { type Bounds, Camera, boundsOf, screen, world } from './camera';
+import { forEachEdgeOnce } from './edges';
 
 export interface Mesh {
   /** x, y per vertex (NaN = dead) */
@@ -18,6 +19,8 @@ export interface Mesh {
   obtuseTriangles?: Uint32Array;
   /** vertices touched by the last step */
   changed?: Uint32Array;
+  /** constrained (boundary/constraint) edge pairs of a solver snapshot; lets each triangle edge be drawn once */
+  constrained?: Uint32Array;
 }
 
 export interface Marker {
@@ -55,6 +58,10 @@ export const COLORS = {
   marker: '#c026d3',
 };
 
+/** Above this many triangles, new scenes (solver snapshots) are drawn at most LARGE_MESH_FPS times a second. */
+export const LARGE_MESH_TRIANGLES = 2000;
+const LARGE_MESH_FPS = 12;
+
 export class Renderer {
   readonly camera = new Camera();
   layers: Layers = { triangles: true, obtuse: true, points: true, steiner: true, constraints: true };
@@ -63,6 +70,10 @@ export class Renderer {
   private frame = 0;
   private dpr = 1;
   private fitted = false;
+  private lastDraw = -Infinity;
+  private capTimer: ReturnType<typeof setTimeout> | undefined;
+  /** screen x, y per vertex, reused between frames */
+  private screenXY = new Float64Array(0);
   /** called with the world coordinates under the pointer (or undefined when it leaves) */
   onPointer: ((x: number, y: number) => void) | undefined;
   onDraw: (() => void) | undefined;
@@ -79,7 +90,23 @@ export class Renderer {
   setScene(scene: Scene | undefined, refit: boolean): void {
     this.scene = scene;
     if (refit || !this.fitted) this.fit();
-    this.requestDraw();
+    const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
+    if (triangles > LARGE_MESH_TRIANGLES) this.requestDrawCapped();
+    else this.requestDraw();
+  }
+
+  /** Like requestDraw, but no sooner than 1 / LARGE_MESH_FPS s after the previous frame. */
+  private requestDrawCapped(): void {
+    if (this.frame !== 0 || this.capTimer !== undefined) return;
+    const wait = this.lastDraw + 1000 / LARGE_MESH_FPS - performance.now();
+    if (wait <= 0) {
+      this.requestDraw();
+      return;
+    }
+    this.capTimer = setTimeout(() => {
+      this.capTimer = undefined;
+      this.requestDraw();
+    }, wait);
   }
 
   bounds(): Bounds | undefined {
@@ -168,6 +195,7 @@ export class Renderer {
   }
 
   private draw(): void {
+    this.lastDraw = performance.now();
     const ctx = this.ctx;
     const cam = this.camera;
     ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -187,48 +215,47 @@ export class Renderer {
 
     const mesh = scene.mesh;
     const pos = mesh ? mesh.positions : scene.points;
+    // Screen coordinates of every vertex, once per frame (NaN stays NaN for dead ids).
+    const nc = pos.length;
+    if (this.screenXY.length < nc) this.screenXY = new Float64Array(Math.max(nc, 2 * this.screenXY.length));
+    const xy = this.screenXY;
+    for (let i = 0; i + 1 < nc; i += 2) {
+      xy[i] = ox + (pos[i] as number) * s;
+      xy[i + 1] = oy - (pos[i + 1] as number) * s;
+    }
+    const seg = (p: Path2D, a: number, b: number): void => {
+      p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
+      p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
+    };
 
     // Obtuse triangles (filled), then all triangle edges.
     if (mesh) {
       const obt = new Path2D();
-      const edges = new Path2D();
       const tri = mesh.triangles;
+      const obtuse = mesh.obtuse;
       let anyObtuse = false;
       const addTri = (p: Path2D, a: number, b: number, c: number): void => {
-        p.moveTo(sx(pos[2 * a] as number), sy(pos[2 * a + 1] as number));
-        p.lineTo(sx(pos[2 * b] as number), sy(pos[2 * b + 1] as number));
-        p.lineTo(sx(pos[2 * c] as number), sy(pos[2 * c + 1] as number));
+        p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
+        p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
+        p.lineTo(xy[2 * c] as number, xy[2 * c + 1] as number);
         p.closePath();
       };
-      if (tri) {
+      if (tri && obtuse && this.layers.obtuse) {
         for (let t = 0; 3 * t + 2 < tri.length; t++) {
-          const a = tri[3 * t] as number;
-          const b = tri[3 * t + 1] as number;
-          const c = tri[3 * t + 2] as number;
-          addTri(edges, a, b, c);
-          if (mesh.obtuse && (mesh.obtuse[t] ?? 0) > 0) {
-            addTri(obt, a, b, c);
+          if ((obtuse[t] ?? 0) > 0) {
+            addTri(obt, tri[3 * t] as number, tri[3 * t + 1] as number, tri[3 * t + 2] as number);
             anyObtuse = true;
           }
         }
       }
-      if (mesh.edges) {
-        const e = mesh.edges;
-        for (let i = 0; i + 1 < e.length; i++, i++) {
-          const a = e[i] as number;
-          const b = e[i + 1] as number;
-          edges.moveTo(sx(pos[2 * a] as number), sy(pos[2 * a + 1] as number));
-          edges.lineTo(sx(pos[2 * b] as number), sy(pos[2 * b + 1] as number));
-        }
-      }
-      if (mesh.obtuseTriangles) {
+      if (mesh.obtuseTriangles && this.layers.obtuse) {
         const o = mesh.obtuseTriangles;
         for (let i = 0; i + 2 < o.length; i += 3) {
           addTri(obt, o[i] as number, o[i + 1] as number, o[i + 2] as number);
           anyObtuse = true;
         }
       }
-      if (this.layers.obtuse && anyObtuse) {
+      if (anyObtuse) {
         ctx.fillStyle = COLORS.obtuse;
         ctx.fill(obt);
         ctx.strokeStyle = COLORS.obtuseStroke;
@@ -236,9 +263,23 @@ export class Renderer {
         ctx.stroke(obt);
       }
       if (this.layers.triangles) {
+        // Each edge once, as a separate segment: with round caps the union of the segments is
+        // exactly the round-joined outline of every triangle (one closed contour per triangle
+        // made Chromium's stroking superlinear: ~100 ms for 3,200 triangles).
+        const edges = new Path2D();
+        const cons = mesh.constrained;
+        if (tri) forEachEdgeOnce(tri, cons, (a, b) => seg(edges, a, b));
+        if (mesh.edges) {
+          const e = mesh.edges;
+          for (let i = 0; i + 1 < e.length; i += 2) seg(edges, e[i] as number, e[i + 1] as number);
+        }
         ctx.strokeStyle = COLORS.edge;
         ctx.lineWidth = 0.8;
         ctx.stroke(edges);
+        // Below one device pixel the canvas draws hairlines whose overlaps add up, so the old
+        // two copies of every inner edge showed darker: a second pass keeps that look (cheap,
+        // the costly part was building and stroking one closed contour per triangle).
+        if (cons && 0.8 * this.dpr < 1) ctx.stroke(edges);
       }
     }
 
@@ -280,11 +321,9 @@ export class Renderer {
     const dots = (from: number, to: number, color: string): void => {
       const p = new Path2D();
       for (let v = from; v < to; v++) {
-        const x = pos[2 * v] as number;
-        const y = pos[2 * v + 1] as number;
-        if (!Number.isFinite(x) || !Number.isFinite(y)) continue;
-        const X = sx(x);
-        const Y = sy(y);
+        const X = xy[2 * v] as number;
+        const Y = xy[2 * v + 1] as number;
+        if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
         p.moveTo(X + r, Y);
         p.arc(X, Y, r, 0, 2 * Math.PI);
       }
@@ -297,11 +336,12 @@ export class Renderer {
     if (mesh?.changed && mesh.changed.length > 0) {
       const p = new Path2D();
       for (const v of mesh.changed) {
-        const x = pos[2 * v];
-        const y = pos[2 * v + 1];
-        if (x === undefined || y === undefined || !Number.isFinite(x) || !Number.isFinite(y)) continue;
-        p.moveTo(sx(x) + r + 3, sy(y));
-        p.arc(sx(x), sy(y), r + 3, 0, 2 * Math.PI);
+        if (v >= n) continue;
+        const X = xy[2 * v] as number;
+        const Y = xy[2 * v + 1] as number;
+        if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
+        p.moveTo(X + r + 3, Y);
+        p.arc(X, Y, r + 3, 0, 2 * Math.PI);
       }
       ctx.strokeStyle = COLORS.changed;
       ctx.lineWidth = 1.6;
