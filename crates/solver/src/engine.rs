@@ -65,6 +65,9 @@ pub struct Engine {
     improver: Improver,
     /// Candidates with more bits than this are skipped (scaled with the input's size).
     bit_cap: u64,
+    /// Use the terminal-edge (LEPP) fallback when stalled. On only when the instance has
+    /// constraint segments: measured to help there and to hurt on plain point sets.
+    lepp: bool,
 }
 
 fn cost_of(cdt: &Cdt) -> f64 {
@@ -131,6 +134,7 @@ impl Engine {
                 .max()
                 .unwrap_or(0)
                 .max(MAX_CANDIDATE_BITS),
+            lepp: !instance.constraints.is_empty(),
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -536,6 +540,91 @@ impl Engine {
         best
     }
 
+    /// Index of the longest edge of triangle `t` (exact; ties go to the lower index).
+    fn longest_edge(&self, t: TriId) -> u8 {
+        let tri = self.cdt.triangle(t);
+        let len = |i: usize| {
+            Point::distance2(
+                self.cdt.point(tri[(i + 1) % 3]),
+                self.cdt.point(tri[(i + 2) % 3]),
+            )
+        };
+        let l = [len(0), len(1), len(2)];
+        let mut best = 0usize;
+        for i in 1..3 {
+            if l[i] > l[best] {
+                best = i;
+            }
+        }
+        best as u8
+    }
+
+    /// Terminal-edge point of the longest-edge propagation path from `t` (Rivara): follow
+    /// the neighbour across the longest edge while its longest edge differs. On a
+    /// constrained (or region-boundary) terminal edge the point is the altitude foot of the
+    /// opposite vertex (its midpoint when the foot is not inside); on a terminal pair it is
+    /// the midpoint of the shared edge.
+    fn lepp_point(&self, t: TriId) -> Option<Point> {
+        let mut cur = t;
+        let mut seen: Vec<TriId> = vec![cur];
+        for _ in 0..64 {
+            let e = self.longest_edge(cur);
+            let tri = self.cdt.triangle(cur);
+            let eu = e as usize;
+            let a = self.cdt.point(tri[(eu + 1) % 3]);
+            let b = self.cdt.point(tri[(eu + 2) % 3]);
+            let next = if self.cdt.is_constrained(cur, e) {
+                None
+            } else {
+                self.cdt.neighbor(cur, e).filter(|&n| self.cdt.in_region(n))
+            };
+            let Some(n) = next else {
+                let p = self.cdt.point(tri[eu]);
+                return Some(foot_inside(p, a, b).unwrap_or_else(|| Point::midpoint(a, b)));
+            };
+            let ne = self.longest_edge(n);
+            if self.cdt.neighbor(n, ne) == Some(cur) || seen.contains(&n) {
+                let m = Point::midpoint(a, b);
+                // A simple rational near the midpoint keeps coordinates small.
+                let (mx, my) = m.to_f64();
+                let r = Point::distance2_f64(a, b).sqrt() / 64.0;
+                if let Some(s) = geom::snap(mx, my, r)
+                    && s.bit_size() < m.bit_size()
+                {
+                    return Some(s);
+                }
+                return Some(m);
+            }
+            seen.push(n);
+            cur = n;
+        }
+        None
+    }
+
+    /// A stalled-state move: the terminal-edge point of a random obtuse triangle.
+    fn lepp_step(&mut self) -> bool {
+        let obt = self.cdt.obtuse_triangles();
+        if obt.is_empty() {
+            return false;
+        }
+        let start = self.rand_below(obt.len());
+        for j in 0..obt.len() {
+            let t = obt[(start + j) % obt.len()];
+            if let Some(p) = self.lepp_point(t)
+                && p.bit_size() <= self.bit_cap
+                && self.cdt.locate(&p) != nonobtuse_cdt::Location::Outside
+            {
+                let qv = self.cdt.triangle(t)[self.cdt.obtuse_corner(t).unwrap_or(0) as usize];
+                let before = self.cdt.steiner_count();
+                self.apply(p, qv);
+                if self.cdt.steiner_count() > before {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
     fn construct_step(&mut self) {
         self.construct_steps += 1;
         if self.cdt.obtuse_count() == 0 {
@@ -571,6 +660,14 @@ impl Engine {
                 self.restart();
             }
             return;
+        }
+        if self.lepp {
+            // Stalled: every other step refines at the terminal edge of an obtuse
+            // triangle's longest-edge path instead of the greedy move.
+            let since = self.construct_steps - self.attempt_min.1;
+            if since > stall / 3 && self.construct_steps.is_multiple_of(2) && self.lepp_step() {
+                return;
+            }
         }
         let base = cost_of(&self.cdt);
         let targets = self.targets();
@@ -808,5 +905,45 @@ impl Engine {
             num_input: n as u32,
             changed: self.changed.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inst(points: &[(i64, i64)], boundary: &[usize]) -> Instance {
+        Instance {
+            uid: "t".into(),
+            points: points.iter().map(|&(x, y)| Point::from_i64(x, y)).collect(),
+            boundary: boundary.to_vec(),
+            constraints: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn lepp_point_on_constrained_long_edge_is_the_foot() {
+        // One triangle obtuse at (4, 1) over the boundary edge (0,0)-(10,0).
+        let e = Engine::new(&inst(&[(0, 0), (10, 0), (4, 1)], &[0, 1, 2]), 0).unwrap();
+        let t = e.cdt.obtuse_triangles()[0];
+        assert_eq!(e.lepp_point(t), Some(Point::from_i64(4, 0)));
+    }
+
+    #[test]
+    fn lepp_follows_the_path_to_the_terminal_pair() {
+        // Obtuse triangle (0,0),(20,0),(10,9) (96°) above an acute one whose longest edge is
+        // the shared one: the terminal pair's shared edge gets a point near its midpoint.
+        let e = Engine::new(
+            &inst(&[(0, 0), (10, -12), (20, 0), (10, 9)], &[0, 1, 2, 3]),
+            0,
+        )
+        .unwrap();
+        let obt = e.cdt.obtuse_triangles();
+        assert_eq!(obt.len(), 1);
+        let p = e.lepp_point(obt[0]).unwrap();
+        assert_eq!(p.y(), &nonobtuse_exact::BigRational::from_integer(0.into()));
+        let (x, _) = p.to_f64();
+        assert!((x - 10.0).abs() <= 20.0 / 64.0);
     }
 }
