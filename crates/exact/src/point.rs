@@ -164,8 +164,13 @@ impl Eq for Point {}
 
 impl Hash for Point {
     fn hash<H: Hasher>(&self, state: &mut H) {
-        self.x.hash(state);
-        self.y.hash(state);
+        // Not `BigRational::hash`: it recurses over the continued fraction, one stack frame
+        // per term, and overflows the stack on long coordinates. The reduced numerator and
+        // positive denominator are canonical, so hashing them agrees with `Eq`.
+        self.x.numer().hash(state);
+        self.x.denom().hash(state);
+        self.y.numer().hash(state);
+        self.y.denom().hash(state);
     }
 }
 
@@ -206,5 +211,43 @@ impl fmt::Display for Point {
             write!(f, " ≈ ({:.6}, {:.6})", self.approx[0], self.approx[1])?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::hash_map::DefaultHasher;
+
+    /// F(k+1)/F(k) has a continued fraction of k ones: the worst case for recursive hashing.
+    fn fibonacci_ratio(k: usize) -> BigRational {
+        let (mut a, mut b) = (BigInt::one(), BigInt::one());
+        for _ in 0..k {
+            let next = &a + &b;
+            a = b;
+            b = next;
+        }
+        BigRational::new(b, a)
+    }
+
+    #[test]
+    fn hashing_long_coordinates_does_not_recurse() {
+        // A small stack, as on a solver worker thread; the hash must not need one frame per term.
+        let handle = std::thread::Builder::new()
+            .stack_size(128 * 1024)
+            .spawn(|| {
+                let x = fibonacci_ratio(4000);
+                let p = Point::new(x.clone(), x.clone());
+                let q = Point::new(x.clone(), x);
+                let h = |pt: &Point| {
+                    let mut s = DefaultHasher::new();
+                    pt.hash(&mut s);
+                    s.finish()
+                };
+                assert_eq!(h(&p), h(&q));
+                assert_ne!(h(&p), h(&Point::from_i64(1, 1)));
+            })
+            .expect("spawn");
+        handle.join().expect("hashing must not overflow the stack");
     }
 }
