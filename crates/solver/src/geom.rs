@@ -240,7 +240,7 @@ fn second_on_circle(
 
 /// How a fan-centre candidate is constructed (exactly) from the polygon.
 #[derive(Clone, Copy)]
-enum Recipe {
+pub(crate) enum Recipe {
     /// Intersection of slab sides `i` and `j` (slab side `2e` passes through the start of
     /// edge `e`, `2e + 1` through its end).
     Lines(usize, usize),
@@ -272,20 +272,12 @@ fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
     bad
 }
 
-/// Candidates for a fan centre of the CCW polygon `poly` (algorithms.md §2.3): vertices of
-/// the arrangement of slab sides and diametral circles that have rational coordinates
-/// (pairwise intersections of slab sides, second intersections of a slab side through a
-/// vertex with a diametral circle through that vertex, feet of each vertex on the line of its
-/// neighbours), screened in floating point; the best `keep` are built exactly, each with its
-/// exact number of fan violations, together with a simple rational snapped into the middle of
-/// the best group. Sorted by (violations, bit size).
-pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
-    let m = poly.len();
-    if m < 3 {
-        return Vec::new();
-    }
-    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
-    let scale = poly_scale(poly);
+/// The float positions of the rational vertices of a polygon's fan-centre arrangement (slab
+/// sides pairwise, slab side with a diametral circle through its vertex, vertex feet on the
+/// line of its neighbours), each with the recipe that builds it exactly. Shared by
+/// [`polygon_center_candidates`] and the improver's hole filling, which snap differently.
+pub(crate) fn center_recipes(pf: &[(f64, f64)]) -> Vec<(Recipe, (f64, f64))> {
+    let m = pf.len();
     // slab side s: through vertex sv(s), normal = direction of its edge.
     let sv = |s: usize| {
         if s.is_multiple_of(2) {
@@ -341,6 +333,24 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
         let t = dot(sub(pf[i], a), e) / dot(e, e);
         recipes.push((Recipe::Foot(i), (a.0 + t * e.0, a.1 + t * e.1)));
     }
+    recipes
+}
+
+/// Candidates for a fan centre of the CCW polygon `poly` (algorithms.md §2.3): vertices of
+/// the arrangement of slab sides and diametral circles that have rational coordinates
+/// (pairwise intersections of slab sides, second intersections of a slab side through a
+/// vertex with a diametral circle through that vertex, feet of each vertex on the line of its
+/// neighbours), screened in floating point; the best `keep` are built exactly, each with its
+/// exact number of fan violations, together with a simple rational snapped into the middle of
+/// the best group. Sorted by (violations, bit size).
+pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
+    let m = poly.len();
+    if m < 3 {
+        return Vec::new();
+    }
+    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
+    let scale = poly_scale(poly);
+    let recipes = center_recipes(&pf);
     let tol = 1e-9;
     let mut scored: Vec<(usize, usize)> = recipes
         .iter()

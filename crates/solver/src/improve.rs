@@ -33,8 +33,8 @@ use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
 use crate::geom::{
-    MAX_CANDIDATE_BITS, circumcenter, fan_violations, foot_inside, segment_candidates,
-    strictly_inside,
+    self, MAX_CANDIDATE_BITS, Recipe, circumcenter, fan_violations, foot_inside,
+    segment_candidates, strictly_inside,
 };
 
 /// Largest cluster removed by one destroy-and-repair move.
@@ -1094,18 +1094,6 @@ fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
     bad
 }
 
-#[derive(Clone, Copy)]
-enum Recipe {
-    /// Intersection of slab sides `i` and `j` (side `2e` through the start of edge `e`,
-    /// `2e + 1` through its end).
-    Lines(usize, usize),
-    /// Second intersection of slab side `s` (through vertex `v`) with the diametral circle of
-    /// the edge `(u, w)` at `v`.
-    LineCircle(usize, usize, usize, usize),
-    /// Foot of vertex `i` on the line of its neighbours.
-    Foot(usize),
-}
-
 /// Slab side `s` of the polygon as `(n, c)` with the line `n · x = c`.
 fn slab_line(poly: &[Point], s: usize) -> (BigRational, BigRational, BigRational) {
     let m = poly.len();
@@ -1167,59 +1155,7 @@ fn center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
     let scale = (0..m)
         .map(|i| Point::distance2_f64(&poly[i], &poly[(i + 1) % m]).sqrt())
         .fold(f64::INFINITY, f64::min);
-    let sv = |s: usize| {
-        if s.is_multiple_of(2) {
-            s / 2
-        } else {
-            (s / 2 + 1) % m
-        }
-    };
-    let snormal = |s: usize| {
-        let e = s / 2;
-        fsub(pf[(e + 1) % m], pf[e])
-    };
-    let mut recipes: Vec<(Recipe, (f64, f64))> = Vec::new();
-    let ns = 2 * m;
-    for i in 0..ns {
-        for j in i + 1..ns {
-            let (n1, n2) = (snormal(i), snormal(j));
-            let c1 = fdot(n1, pf[sv(i)]);
-            let c2 = fdot(n2, pf[sv(j)]);
-            let det = n1.0 * n2.1 - n1.1 * n2.0;
-            if det.abs() <= 1e-12 * fdot(n1, n1).sqrt() * fdot(n2, n2).sqrt() {
-                continue;
-            }
-            let x = (c1 * n2.1 - n1.1 * c2) / det;
-            let y = (n1.0 * c2 - c1 * n2.0) / det;
-            recipes.push((Recipe::Lines(i, j), (x, y)));
-        }
-    }
-    for s in 0..ns {
-        let v = sv(s);
-        let n = snormal(s);
-        let d = (-n.1, n.0);
-        let d2 = fdot(d, d);
-        let prev = (v + m - 1) % m;
-        let next = (v + 1) % m;
-        for (u, w) in [(prev, v), (v, next)] {
-            let su = fsub(pf[v], pf[u]);
-            let sw = fsub(pf[v], pf[w]);
-            let t = -fdot((su.0 + sw.0, su.1 + sw.1), d) / d2;
-            if t.abs() > 1e-12 {
-                recipes.push((
-                    Recipe::LineCircle(s, v, u, w),
-                    (pf[v].0 + t * d.0, pf[v].1 + t * d.1),
-                ));
-            }
-        }
-    }
-    for i in 0..m {
-        let a = pf[(i + m - 1) % m];
-        let b = pf[(i + 1) % m];
-        let e = fsub(b, a);
-        let t = fdot(fsub(pf[i], a), e) / fdot(e, e);
-        recipes.push((Recipe::Foot(i), (a.0 + t * e.0, a.1 + t * e.1)));
-    }
+    let recipes = geom::center_recipes(&pf);
     let mut scored: Vec<(usize, usize)> = recipes
         .iter()
         .enumerate()
