@@ -1,7 +1,7 @@
 //! Developer tool: solve instance files and print one line each (no verification; use the
 //! CLI `nonobtuse solve` for verified output).
 //!
-//! `cargo run --release -p nonobtuse-solver --example solve_files -- [--steps N] [--ms T] FILE...`
+//! `cargo run --release -p nonobtuse-solver --example solve_files -- [--ms T] [--seed N] [-v] [--construct] FILE...`
 
 use std::time::Instant;
 
@@ -17,12 +17,16 @@ impl Clock for Wall {
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut ms = 2000.0;
+    let mut seed = 0u64;
     let mut construct_only = false;
     let mut verbose = false;
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--ms" {
             ms = args[i + 1].parse().unwrap();
+            args.drain(i..i + 2);
+        } else if args[i] == "--seed" {
+            seed = args[i + 1].parse().unwrap();
             args.drain(i..i + 2);
         } else if args[i] == "-v" {
             verbose = true;
@@ -40,7 +44,7 @@ fn main() {
         let inst = nonobtuse_model::parse_instance(&text).unwrap();
         let clock = Wall(Instant::now());
         let options = SolverOptions {
-            seed: 0,
+            seed,
             time_limit_ms: ms,
             max_steps: None,
         };

@@ -98,13 +98,24 @@ fn superseded(cdt: &Cdt, t: TriId) -> bool {
 impl Engine {
     /// Builds the initial CDT.
     pub fn new(instance: &Instance, seed: u64) -> Result<Engine, String> {
-        let cdt = Cdt::new(
+        Engine::start(instance, seed, None)
+    }
+
+    /// Starts from a given state of `instance` (a warm start, for example
+    /// `improve::cdt_from_solution`): construction continues if it has obtuse triangles,
+    /// improvement otherwise. Restarts still go back to the plain CDT of the input.
+    pub fn from_cdt(instance: &Instance, seed: u64, start: Cdt) -> Result<Engine, String> {
+        Engine::start(instance, seed, Some(start))
+    }
+
+    fn start(instance: &Instance, seed: u64, start: Option<Cdt>) -> Result<Engine, String> {
+        let cdt_initial = Cdt::new(
             instance.points.clone(),
             &instance.boundary,
             &instance.constraints,
         )
         .map_err(|e| e.to_string())?;
-        let cdt_initial = cdt.clone();
+        let cdt = start.unwrap_or_else(|| cdt_initial.clone());
         let n = instance.points.len() as u64;
         let mut e = Engine {
             cdt,

@@ -133,6 +133,25 @@ pub enum SolverError {
         /// The kernel's error.
         message: String,
     },
+    /// A warm-start solution does not fit the instance.
+    #[error("cannot start instance {uid} from the given solution: {message}")]
+    BadStart {
+        /// The instance uid.
+        uid: String,
+        /// What is wrong, and where.
+        message: String,
+    },
+}
+
+fn validate(instance: &Instance) -> Result<(), SolverError> {
+    nonobtuse_model::validate_instance(instance).map_err(|errors| SolverError::InvalidInstance {
+        uid: instance.uid.clone(),
+        message: errors
+            .iter()
+            .map(|e| e.to_string())
+            .collect::<Vec<_>>()
+            .join("; "),
+    })
 }
 
 /// A solver run on one instance, driven step by step.
@@ -147,22 +166,40 @@ pub struct Session {
 impl Session {
     /// Starts a session: validates the instance and builds the initial CDT.
     pub fn new(instance: &Instance, options: SolverOptions) -> Result<Session, SolverError> {
-        if let Err(errors) = nonobtuse_model::validate_instance(instance) {
-            let message = errors
-                .iter()
-                .map(|e| e.to_string())
-                .collect::<Vec<_>>()
-                .join("; ");
-            return Err(SolverError::InvalidInstance {
-                uid: instance.uid.clone(),
-                message,
-            });
-        }
+        validate(instance)?;
         let engine =
             Engine::new(instance, options.seed).map_err(|message| SolverError::Triangulation {
                 uid: instance.uid.clone(),
                 message,
             })?;
+        Ok(Session::with_engine(engine, options))
+    }
+
+    /// Starts a session from an existing solution of `instance` (ours or anyone's): the
+    /// search improves it, or first repairs it if it has obtuse triangles. Errors say what
+    /// is wrong with the solution and where.
+    pub fn from_solution(
+        instance: &Instance,
+        solution: &Solution,
+        options: SolverOptions,
+    ) -> Result<Session, SolverError> {
+        validate(instance)?;
+        let start = improve::cdt_from_solution(instance, solution).map_err(|message| {
+            SolverError::BadStart {
+                uid: instance.uid.clone(),
+                message,
+            }
+        })?;
+        let engine = Engine::from_cdt(instance, options.seed, start).map_err(|message| {
+            SolverError::Triangulation {
+                uid: instance.uid.clone(),
+                message,
+            }
+        })?;
+        Ok(Session::with_engine(engine, options))
+    }
+
+    fn with_engine(engine: Engine, options: SolverOptions) -> Session {
         let mut s = Session {
             engine,
             options,
@@ -173,7 +210,7 @@ impl Session {
         if s.engine.obtuse() == 0 {
             s.first_feasible_ms = Some(0.0);
         }
-        Ok(s)
+        s
     }
 
     fn budget_left(&self) -> bool {

@@ -199,3 +199,33 @@ fn same_seed_same_budget_same_solution() {
     assert_eq!(a, run(7));
     assert!(a.contains("\"seed\":7") || !a.contains("meta"));
 }
+
+#[test]
+fn session_warm_start_continues_from_a_solution() {
+    let inst = challenge("simple-polygon_20_0dda68ed");
+    let (_, first) = solve(&inst, 1, 20_000);
+    assert_non_obtuse(&inst, &first);
+    let options = SolverOptions {
+        seed: 4,
+        time_limit_ms: f64::INFINITY,
+        max_steps: Some(300),
+    };
+    let mut warm = Session::from_solution(&inst, &first, options).unwrap();
+    // The start is already non-obtuse: the session reports it at once and never gets worse.
+    assert_eq!(warm.progress().best_steiner, Some(first.steiner.len()));
+    let p = warm.step_units(300);
+    assert!(p.best_steiner.unwrap() <= first.steiner.len());
+    assert_non_obtuse(&inst, &warm.best_solution().unwrap());
+}
+
+#[test]
+fn session_warm_start_rejects_a_foreign_solution() {
+    let inst = challenge("simple-polygon-exterior-20_10_15783346");
+    let (_, mut sol) = solve(&inst, 3, 100);
+    sol.instance_uid = "someone-else".into();
+    let err = Session::from_solution(&inst, &sol, SolverOptions::default())
+        .err()
+        .expect("a foreign solution is refused")
+        .to_string();
+    assert!(err.contains("someone-else"), "{err}");
+}
