@@ -123,20 +123,47 @@ async function messages() {
   return page.$$eval('#messages li', (lis) => lis.map((li) => li.textContent ?? ''));
 }
 
-/** Fraction of canvas pixels that are not white: the drawing has ink. */
+/** Fraction of canvas pixels that differ from the background: the drawing has ink. Read from a
+ * screenshot of the canvas element (the canvas itself is drawn by the render worker, so its
+ * pixels cannot be read back from the page), decoded in the page. */
 async function inkFraction() {
-  return page.evaluate(() => {
-    const c = document.getElementById('canvas');
-    const probe = document.createElement('canvas');
-    probe.width = c.width;
-    probe.height = c.height;
+  const png = await page.locator('#canvas').screenshot();
+  return page.evaluate(async (b64) => {
+    const bin = atob(b64);
+    const bytes = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    const img = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const probe = new OffscreenCanvas(img.width, img.height);
     const ctx = probe.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, img.width, img.height).data;
+    const bg = [d[0], d[1], d[2]];
     let ink = 0;
-    for (let i = 0; i < d.length; i += 16) if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) ink++;
+    for (let i = 0; i < d.length; i += 16) {
+      if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 40) ink++;
+    }
     return ink / (d.length / 16);
-  });
+  }, png.toString('base64'));
+}
+
+/** Waits until the canvas has drawn at least one more frame than `n` (data-frames). */
+async function frameAfter(n) {
+  await page.waitForFunction((k) => Number(document.getElementById('canvas')?.dataset.frames ?? 0) > k, n);
+}
+
+/** Polls the canvas ink until it reaches `min` (the render worker draws asynchronously). */
+async function inkAtLeast(min, what) {
+  let ink = 0;
+  for (let i = 0; i < 30; i++) {
+    ink = await inkFraction();
+    if (ink > min) return ink;
+    await page.waitForTimeout(100);
+  }
+  assert.fail(`${what}: canvas ink ${ink} <= ${min}`);
+}
+
+async function frames() {
+  return Number((await page.getAttribute('#canvas', 'data-frames')) ?? 0);
 }
 
 before(async () => {
@@ -188,6 +215,8 @@ describe('nonobtuse web app', () => {
   test('starts with the engine loaded and an empty view', async () => {
     assert.match(await page.textContent('#engine'), /^nonobtuse /);
     assert.equal(await page.isVisible('#placeholder'), true);
+    // Chromium has OffscreenCanvas: frames are drawn by the render worker, not the main thread.
+    assert.equal(await page.getAttribute('#canvas', 'data-render'), 'offscreen');
     const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
     assert.match(csp, /default-src 'self'/);
   });
@@ -202,7 +231,7 @@ describe('nonobtuse web app', () => {
     assert.match(verdict, /0 obtuse · 1 Steiner/);
     assert.match(verdict, /4 triangles/);
     assert.equal(await page.$$eval('#issues li', (l) => l.length), 0);
-    assert.ok((await inkFraction()) > 0.001, 'the canvas shows the triangulation');
+    await inkAtLeast(0.001, 'the canvas shows the triangulation');
   });
 
   test('a broken solution lists its errors, marks them and zooms on click', async () => {
@@ -212,8 +241,10 @@ describe('nonobtuse web app', () => {
     assert.ok(items.length >= 1, 'at least one error is listed');
     assert.ok(items.some((t) => /cross/i.test(t)), `an error mentions the crossing: ${items.join(' | ')}`);
     const before = await page.screenshot({ clip: { x: 380, y: 60, width: 900, height: 700 } });
+    const f0 = await frames();
     await page.click('#issues li >> nth=0');
     await page.waitForSelector('#issues li.selected');
+    await frameAfter(f0);
     const afterShot = await page.screenshot({ clip: { x: 380, y: 60, width: 900, height: 700 } });
     assert.notDeepEqual(before, afterShot, 'clicking an error changes the view');
     await page.screenshot({ path: join(OUT, 'broken-solution.png') });
@@ -265,7 +296,7 @@ describe('nonobtuse web app', () => {
     await page.selectOption('#speed', { index: 3 });
     const verdict = await page.textContent('#verdict');
     assert.match(verdict, /verified/);
-    assert.ok((await inkFraction()) > 0.002);
+    await inkAtLeast(0.002, 'the solved triangulation is drawn');
     await page.screenshot({ path: join(OUT, 'solved.png') });
 
     const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
@@ -331,6 +362,35 @@ describe('nonobtuse web app', () => {
       cliVerify(join(FIX, n), out);
     }
     assert.ok(names.every((n) => !n.includes('/')), 'all entries at the zip root');
+  });
+
+  test('without OffscreenCanvas (?render=main) the main thread draws the same view', async () => {
+    const other = await page.context().newPage();
+    const errors = [];
+    other.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
+    other.on('pageerror', (err) => errors.push(err.message));
+    try {
+      await other.goto(`${baseUrl}?render=main`);
+      await other.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+      assert.equal(await other.getAttribute('#canvas', 'data-render'), 'main');
+      await other.setInputFiles('#file-input', [
+        join(FIX, 'tiny_square_4.instance.json'),
+        join(FIX, 'tiny_square_4.solution.json'),
+      ]);
+      await other.waitForSelector('#verdict[data-state="verified"]');
+      await other.waitForFunction(() => Number(document.getElementById('canvas')?.dataset.frames ?? 0) > 0);
+      const ink = await other.evaluate(() => {
+        const c = document.getElementById('canvas');
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let n = 0;
+        for (let i = 0; i < d.length; i += 16) if (d[i] < 200) n++;
+        return n / (d.length / 16);
+      });
+      assert.ok(ink > 0.001, `the fallback drew the triangulation (ink ${ink})`);
+      assert.deepEqual(errors, []);
+    } finally {
+      await other.close();
+    }
   });
 
   test('no console errors and no request to another origin', () => {

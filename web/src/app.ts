@@ -88,6 +88,9 @@ export class App {
     this.renderer.onPointer = (x, y) => {
       $('cursor').textContent = `x ${fmtCoord(x)}   y ${fmtCoord(y)}`;
     };
+    this.renderer.onDrawn = (frames) => {
+      $('canvas').dataset['frames'] = String(frames);
+    };
     const size = poolSize(navigator.hardwareConcurrency);
     this.pool = new SolverPool(
       makeWorker,
@@ -502,8 +505,7 @@ export class App {
     const layer = (id: string, key: 'triangles' | 'obtuse' | 'steiner'): void => {
       const box = $(id) as HTMLInputElement;
       box.addEventListener('change', () => {
-        this.renderer.layers[key] = box.checked;
-        this.renderer.requestDraw();
+        this.renderer.setLayer(key, box.checked);
       });
     };
     layer('l-tri', 'triangles');

@@ -1,124 +1,263 @@
-// Canvas renderer: one rAF per change, devicePixelRatio-correct, points transformed to screen
-// space in float64 on the CPU (large CG:SHOP coordinates would jitter in a float32 canvas
-// transform when zoomed in). Pan by dragging, zoom to the pointer with the wheel.
+// The canvas front end on the main thread: camera, pan/zoom input, resize, and a drawing
+// backend. With OffscreenCanvas (the normal case) the canvas is transferred to a render worker
+// and every frame is rasterised there, so the main thread only handles input and the page;
+// without it (old browsers, or `?render=main`) the same drawScene runs here on rAF.
 
-import { type Bounds, Camera, boundsOf, screen, world } from './camera';
-import { forEachEdgeOnce } from './edges';
+import { type Bounds, Camera, boundsOf, screen } from './camera';
+import {
+  ALL_LAYERS,
+  type Highlight,
+  LIGHT,
+  type Layers,
+  type Palette,
+  type Scene,
+  ScreenBuffer,
+  type View,
+  drawScene,
+} from './draw';
+import { LARGE_MESH_FPS, LARGE_MESH_TRIANGLES, type RenderReply, type RenderRequest } from './messages';
 
-export interface Mesh {
-  /** x, y per vertex (NaN = dead) */
-  positions: Float64Array;
-  numInput: number;
-  /** 3 ids per triangle (solver snapshots) */
-  triangles?: Uint32Array;
-  /** per triangle: 0 or obtuse corner + 1 */
-  obtuse?: Uint8Array;
-  /** edge pairs (dropped solutions) */
-  edges?: Uint32Array;
-  /** 3 ids per obtuse triangle (dropped solutions, from the verifier) */
-  obtuseTriangles?: Uint32Array;
-  /** vertices touched by the last step */
-  changed?: Uint32Array;
-  /** constrained (boundary/constraint) edge pairs of a solver snapshot; lets each triangle edge be drawn once */
-  constrained?: Uint32Array;
+export type { Layers, Marker, Mesh, Scene } from './draw';
+
+export type RenderMode = 'offscreen' | 'main';
+
+interface Backend {
+  readonly mode: RenderMode;
+  scene(scene: Scene | undefined, immediate: boolean): void;
+  view(view: View): void;
+  layers(layers: Layers): void;
+  palette(p: Palette): void;
+  highlight(h: Highlight): void;
 }
 
-export interface Marker {
-  x: number;
-  y: number;
-  selected: boolean;
+/** Draws in a render worker on the transferred canvas. */
+class WorkerBackend implements Backend {
+  readonly mode = 'offscreen';
+  constructor(
+    private readonly worker: Worker,
+    canvas: OffscreenCanvas,
+    view: View,
+  ) {
+    this.send({ type: 'init', canvas, view }, [canvas]);
+  }
+  private send(m: RenderRequest, transfer: Transferable[] = []): void {
+    this.worker.postMessage(m, transfer);
+  }
+  scene(scene: Scene | undefined, immediate: boolean): void {
+    // Copied (structured clone), not transferred: the page keeps the mesh for hover and export.
+    this.send({ type: 'scene', scene, immediate });
+  }
+  view(view: View): void {
+    this.send({ type: 'view', view });
+  }
+  layers(layers: Layers): void {
+    this.send({ type: 'layers', layers });
+  }
+  palette(palette: Palette): void {
+    this.send({ type: 'palette', palette });
+  }
+  highlight(highlight: Highlight): void {
+    this.send({ type: 'highlight', highlight });
+  }
 }
 
-export interface Scene {
-  points: Float64Array;
-  boundary: Uint32Array;
-  constraints: Uint32Array;
-  mesh?: Mesh | undefined;
-  markers: Marker[];
-}
-
-export interface Layers {
-  triangles: boolean;
-  obtuse: boolean;
-  points: boolean;
-  steiner: boolean;
-  constraints: boolean;
-}
-
-export const COLORS = {
-  background: '#ffffff',
-  edge: '#8a98ab',
-  obtuse: 'lightcoral',
-  obtuseStroke: '#c2413b',
-  boundary: '#1b2333',
-  constraint: '#0b8f55',
-  input: '#000000',
-  steiner: '#e0261b',
-  changed: '#f59e0b',
-  marker: '#c026d3',
-};
-
-/** Above this many triangles, new scenes (solver snapshots) are drawn at most LARGE_MESH_FPS times a second. */
-export const LARGE_MESH_TRIANGLES = 2000;
-const LARGE_MESH_FPS = 12;
-
-export class Renderer {
-  readonly camera = new Camera();
-  layers: Layers = { triangles: true, obtuse: true, points: true, steiner: true, constraints: true };
-  private scene: Scene | undefined;
+/** Fallback: draws on the main thread, one frame per rAF, large meshes capped. */
+class MainBackend implements Backend {
+  readonly mode = 'main';
   private readonly ctx: CanvasRenderingContext2D;
+  private readonly buf = new ScreenBuffer();
+  private v: View = { cx: 0, cy: 0, scale: 1, width: 1, height: 1, dpr: 1 };
+  private s: Scene | undefined;
+  private l: Layers = { ...ALL_LAYERS };
+  private p: Palette = LIGHT;
+  private h: Highlight;
   private frame = 0;
-  private dpr = 1;
-  private fitted = false;
-  private lastDraw = -Infinity;
   private capTimer: ReturnType<typeof setTimeout> | undefined;
-  /** screen x, y per vertex, reused between frames */
-  private screenXY = new Float64Array(0);
-  /** called with the world coordinates under the pointer (or undefined when it leaves) */
-  onPointer: ((x: number, y: number) => void) | undefined;
-  onDraw: (() => void) | undefined;
+  private lastDraw = -Infinity;
+  frames = 0;
+  onDrawn: ((frames: number) => void) | undefined;
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     const ctx = canvas.getContext('2d', { alpha: false });
     if (!ctx) throw new Error('2D canvas is not available');
     this.ctx = ctx;
+  }
+  private request(capped: boolean): void {
+    if (this.frame !== 0) return;
+    if (capped) {
+      if (this.capTimer !== undefined) return;
+      const wait = this.lastDraw + 1000 / LARGE_MESH_FPS - performance.now();
+      if (wait > 0) {
+        this.capTimer = setTimeout(() => {
+          this.capTimer = undefined;
+          this.request(false);
+        }, wait);
+        return;
+      }
+    }
+    this.frame = requestAnimationFrame(() => {
+      this.frame = 0;
+      this.draw();
+    });
+  }
+  private draw(): void {
+    this.lastDraw = performance.now();
+    const w = Math.max(1, Math.round(this.v.width * this.v.dpr));
+    const h = Math.max(1, Math.round(this.v.height * this.v.dpr));
+    if (this.canvas.width !== w || this.canvas.height !== h) {
+      this.canvas.width = w;
+      this.canvas.height = h;
+    }
+    drawScene(this.ctx, this.v, this.s, this.l, this.p, this.buf, this.h);
+    this.frames++;
+    this.onDrawn?.(this.frames);
+  }
+  scene(scene: Scene | undefined, immediate: boolean): void {
+    this.s = scene;
+    const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
+    this.request(!immediate && triangles > LARGE_MESH_TRIANGLES);
+  }
+  view(view: View): void {
+    this.v = view;
+    this.request(false);
+  }
+  layers(layers: Layers): void {
+    this.l = layers;
+    this.request(false);
+  }
+  palette(p: Palette): void {
+    this.p = p;
+    this.request(false);
+  }
+  highlight(h: Highlight): void {
+    this.h = h;
+    this.request(false);
+  }
+}
+
+/** Whether this browser can draw in a worker (and the page did not ask for the fallback). */
+export function offscreenSupported(win: {
+  OffscreenCanvas?: unknown;
+  HTMLCanvasElement?: { prototype: object };
+  location?: { search: string };
+}): boolean {
+  if (win.location && /(?:^|[?&])render=main(?:&|$)/.test(win.location.search)) return false;
+  return (
+    typeof win.OffscreenCanvas === 'function' &&
+    !!win.HTMLCanvasElement &&
+    'transferControlToOffscreen' in win.HTMLCanvasElement.prototype
+  );
+}
+
+export class Renderer {
+  readonly camera = new Camera();
+  private layerState: Layers = { ...ALL_LAYERS };
+  private scene: Scene | undefined;
+  private readonly backend: Backend;
+  private dpr = 1;
+  private fitted = false;
+  private viewFrame = 0;
+  /** called with the world coordinates under the pointer (or undefined when it leaves) */
+  onPointer: ((x: number, y: number) => void) | undefined;
+  onLeave: (() => void) | undefined;
+  /** frames drawn so far (from whichever backend draws) */
+  onDrawn: ((frames: number) => void) | undefined;
+  /** called after any camera change (pan, zoom, fit, resize) */
+  onView: (() => void) | undefined;
+
+  constructor(private readonly canvas: HTMLCanvasElement) {
+    this.measure();
+    let backend: Backend | undefined;
+    if (offscreenSupported(window as never)) {
+      try {
+        const worker = new Worker(new URL('./render.worker.ts', import.meta.url), {
+          type: 'module',
+          name: 'render',
+        });
+        const off = canvas.transferControlToOffscreen();
+        const wb = new WorkerBackend(worker, off, this.view());
+        worker.onmessage = (ev: MessageEvent<RenderReply>) => {
+          const r = ev.data;
+          if (r.type === 'drawn') this.onDrawn?.(r.frames);
+          else console.warn(`render worker: ${r.message}`);
+        };
+        backend = wb;
+      } catch (err) {
+        console.warn(`OffscreenCanvas unavailable, drawing on the main thread: ${String(err)}`);
+        backend = undefined;
+      }
+    }
+    if (!backend) {
+      const mb = new MainBackend(canvas);
+      mb.onDrawn = (n) => this.onDrawn?.(n);
+      backend = mb;
+    }
+    this.backend = backend;
+    canvas.dataset['render'] = backend.mode;
     new ResizeObserver(() => this.resize()).observe(canvas);
-    this.resize();
+    this.backend.view(this.view());
     this.installInput();
   }
 
-  setScene(scene: Scene | undefined, refit: boolean): void {
-    this.scene = scene;
-    if (refit || !this.fitted) this.fit();
-    const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
-    if (triangles > LARGE_MESH_TRIANGLES) this.requestDrawCapped();
-    else this.requestDraw();
+  get mode(): RenderMode {
+    return this.backend.mode;
   }
 
-  /** Like requestDraw, but no sooner than 1 / LARGE_MESH_FPS s after the previous frame. */
-  private requestDrawCapped(): void {
-    if (this.frame !== 0 || this.capTimer !== undefined) return;
-    const wait = this.lastDraw + 1000 / LARGE_MESH_FPS - performance.now();
-    if (wait <= 0) {
-      this.requestDraw();
-      return;
-    }
-    this.capTimer = setTimeout(() => {
-      this.capTimer = undefined;
-      this.requestDraw();
-    }, wait);
+  get layers(): Readonly<Layers> {
+    return this.layerState;
+  }
+
+  setLayer(key: keyof Layers, on: boolean): void {
+    this.layerState = { ...this.layerState, [key]: on };
+    this.backend.layers(this.layerState);
+  }
+
+  setPalette(p: Palette): void {
+    this.backend.palette(p);
+  }
+
+  setHighlight(h: Highlight): void {
+    this.backend.highlight(h);
+  }
+
+  /** The current camera in drawing terms. */
+  view(): View {
+    const c = this.camera;
+    return { cx: c.cx, cy: c.cy, scale: c.scale, width: c.width, height: c.height, dpr: this.dpr };
+  }
+
+  setScene(scene: Scene | undefined, refit: boolean, immediate = refit): void {
+    this.scene = scene;
+    if (refit || !this.fitted) this.fitCamera();
+    this.backend.scene(scene, immediate);
   }
 
   bounds(): Bounds | undefined {
     return this.scene ? boundsOf(this.scene.points) : undefined;
   }
 
-  fit(): void {
+  private fitCamera(): void {
     const b = this.bounds();
     if (!b) return;
     this.camera.fit(b, Math.min(64, Math.max(16, Math.min(this.camera.width, this.camera.height) * 0.08)));
     this.fitted = true;
-    this.requestDraw();
+    this.viewChanged();
+  }
+
+  fit(): void {
+    this.fitCamera();
+  }
+
+  /** Zooms by `factor` about the centre of the view (keyboard shortcuts). */
+  zoom(factor: number): void {
+    this.camera.zoomAt(screen(this.camera.width / 2, this.camera.height / 2), factor);
+    this.viewChanged();
+  }
+
+  /** Moves the view by (dx, dy) CSS pixels (keyboard shortcuts). */
+  pan(dx: number, dy: number): void {
+    this.camera.pan(dx, dy);
+    this.viewChanged();
   }
 
   /** Centres on (x, y) showing about `span` world units across the smaller side. */
@@ -126,29 +265,34 @@ export class Renderer {
     this.camera.cx = x;
     this.camera.cy = y;
     this.camera.scale = Math.min(this.camera.width, this.camera.height) / Math.max(span, 1e-9);
-    this.requestDraw();
+    this.viewChanged();
   }
 
+  /** Redraw with the current state (e.g. after a layer change in the fallback). */
   requestDraw(): void {
-    if (this.frame !== 0) return;
-    this.frame = requestAnimationFrame(() => {
-      this.frame = 0;
-      this.draw();
+    this.backend.view(this.view());
+  }
+
+  /** Camera changes are sent at most once per animation frame. */
+  private viewChanged(): void {
+    this.onView?.();
+    if (this.viewFrame !== 0) return;
+    this.viewFrame = requestAnimationFrame(() => {
+      this.viewFrame = 0;
+      this.backend.view(this.view());
     });
   }
 
-  private resize(): void {
+  private measure(): void {
     const rect = this.canvas.getBoundingClientRect();
     this.dpr = window.devicePixelRatio || 1;
-    const w = Math.max(1, Math.round(rect.width * this.dpr));
-    const h = Math.max(1, Math.round(rect.height * this.dpr));
-    if (this.canvas.width !== w || this.canvas.height !== h) {
-      this.canvas.width = w;
-      this.canvas.height = h;
-    }
     this.camera.resize(rect.width, rect.height);
-    if (!this.fitted && this.scene) this.fit();
-    this.requestDraw();
+  }
+
+  private resize(): void {
+    this.measure();
+    if (!this.fitted && this.scene) this.fitCamera();
+    this.viewChanged();
   }
 
   private installInput(): void {
@@ -162,15 +306,16 @@ export class Renderer {
     });
     c.addEventListener('pointermove', (e) => {
       const r = c.getBoundingClientRect();
-      const w = this.camera.toWorld(screen(e.clientX - r.left, e.clientY - r.top));
-      this.onPointer?.(w.x, w.y);
       if (drag && drag.id === e.pointerId) {
         this.camera.pan(e.clientX - drag.x, e.clientY - drag.y);
         drag.x = e.clientX;
         drag.y = e.clientY;
-        this.requestDraw();
+        this.viewChanged();
       }
+      const w = this.camera.toWorld(screen(e.clientX - r.left, e.clientY - r.top));
+      this.onPointer?.(w.x, w.y);
     });
+    c.addEventListener('pointerleave', () => this.onLeave?.());
     const end = (e: PointerEvent): void => {
       if (drag && drag.id === e.pointerId) {
         drag = undefined;
@@ -187,189 +332,10 @@ export class Renderer {
         const unit = e.deltaMode === 1 ? 16 : e.deltaMode === 2 ? 400 : 1;
         const factor = Math.exp(-e.deltaY * unit * 0.0015);
         this.camera.zoomAt(screen(e.clientX - r.left, e.clientY - r.top), factor);
-        this.requestDraw();
+        this.viewChanged();
       },
       { passive: false },
     );
     c.addEventListener('dblclick', () => this.fit());
   }
-
-  private draw(): void {
-    this.lastDraw = performance.now();
-    const ctx = this.ctx;
-    const cam = this.camera;
-    ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.fillStyle = COLORS.background;
-    ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
-    const scene = this.scene;
-    if (!scene) return;
-    ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
-    ctx.lineJoin = 'round';
-    ctx.lineCap = 'round';
-
-    const s = cam.scale;
-    const ox = cam.width / 2 - cam.cx * s;
-    const oy = cam.height / 2 + cam.cy * s;
-    const sx = (x: number): number => ox + x * s;
-    const sy = (y: number): number => oy - y * s;
-
-    const mesh = scene.mesh;
-    const pos = mesh ? mesh.positions : scene.points;
-    // Screen coordinates of every vertex, once per frame (NaN stays NaN for dead ids).
-    const nc = pos.length;
-    if (this.screenXY.length < nc) this.screenXY = new Float64Array(Math.max(nc, 2 * this.screenXY.length));
-    const xy = this.screenXY;
-    for (let i = 0; i + 1 < nc; i += 2) {
-      xy[i] = ox + (pos[i] as number) * s;
-      xy[i + 1] = oy - (pos[i + 1] as number) * s;
-    }
-    const seg = (p: Path2D, a: number, b: number): void => {
-      p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
-      p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
-    };
-
-    // Obtuse triangles (filled), then all triangle edges.
-    if (mesh) {
-      const obt = new Path2D();
-      const tri = mesh.triangles;
-      const obtuse = mesh.obtuse;
-      let anyObtuse = false;
-      const addTri = (p: Path2D, a: number, b: number, c: number): void => {
-        p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
-        p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
-        p.lineTo(xy[2 * c] as number, xy[2 * c + 1] as number);
-        p.closePath();
-      };
-      if (tri && obtuse && this.layers.obtuse) {
-        for (let t = 0; 3 * t + 2 < tri.length; t++) {
-          if ((obtuse[t] ?? 0) > 0) {
-            addTri(obt, tri[3 * t] as number, tri[3 * t + 1] as number, tri[3 * t + 2] as number);
-            anyObtuse = true;
-          }
-        }
-      }
-      if (mesh.obtuseTriangles && this.layers.obtuse) {
-        const o = mesh.obtuseTriangles;
-        for (let i = 0; i + 2 < o.length; i += 3) {
-          addTri(obt, o[i] as number, o[i + 1] as number, o[i + 2] as number);
-          anyObtuse = true;
-        }
-      }
-      if (anyObtuse) {
-        ctx.fillStyle = COLORS.obtuse;
-        ctx.fill(obt);
-        ctx.strokeStyle = COLORS.obtuseStroke;
-        ctx.lineWidth = 0.8;
-        ctx.stroke(obt);
-      }
-      if (this.layers.triangles) {
-        // Each edge once, as a separate segment: with round caps the union of the segments is
-        // exactly the round-joined outline of every triangle (one closed contour per triangle
-        // made Chromium's stroking superlinear: ~100 ms for 3,200 triangles).
-        const edges = new Path2D();
-        const cons = mesh.constrained;
-        if (tri) forEachEdgeOnce(tri, cons, (a, b) => seg(edges, a, b));
-        if (mesh.edges) {
-          const e = mesh.edges;
-          for (let i = 0; i + 1 < e.length; i += 2) seg(edges, e[i] as number, e[i + 1] as number);
-        }
-        ctx.strokeStyle = COLORS.edge;
-        ctx.lineWidth = 0.8;
-        ctx.stroke(edges);
-        // Below one device pixel the canvas draws hairlines whose overlaps add up, so the old
-        // two copies of every inner edge showed darker: a second pass keeps that look (cheap,
-        // the costly part was building and stroking one closed contour per triangle).
-        if (cons && 0.8 * this.dpr < 1) ctx.stroke(edges);
-      }
-    }
-
-    // Input geometry: constraints, then the boundary on top.
-    const ip = scene.points;
-    if (this.layers.constraints && scene.constraints.length > 0) {
-      const p = new Path2D();
-      const c = scene.constraints;
-      for (let i = 0; i + 1 < c.length; i += 2) {
-        const a = c[i] as number;
-        const b = c[i + 1] as number;
-        p.moveTo(sx(ip[2 * a] as number), sy(ip[2 * a + 1] as number));
-        p.lineTo(sx(ip[2 * b] as number), sy(ip[2 * b + 1] as number));
-      }
-      ctx.strokeStyle = COLORS.constraint;
-      ctx.lineWidth = 2.2;
-      ctx.stroke(p);
-    }
-    if (scene.boundary.length > 0) {
-      const p = new Path2D();
-      const bd = scene.boundary;
-      for (let i = 0; i < bd.length; i++) {
-        const v = bd[i] as number;
-        const x = sx(ip[2 * v] as number);
-        const y = sy(ip[2 * v + 1] as number);
-        if (i === 0) p.moveTo(x, y);
-        else p.lineTo(x, y);
-      }
-      p.closePath();
-      ctx.strokeStyle = COLORS.boundary;
-      ctx.lineWidth = 2.6;
-      ctx.stroke(p);
-    }
-
-    // Vertices.
-    const n = pos.length / 2;
-    const numInput = mesh ? mesh.numInput : n;
-    const r = Math.max(1.6, Math.min(4, 40 / Math.sqrt(n + 1)));
-    const dots = (from: number, to: number, color: string): void => {
-      const p = new Path2D();
-      for (let v = from; v < to; v++) {
-        const X = xy[2 * v] as number;
-        const Y = xy[2 * v + 1] as number;
-        if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
-        p.moveTo(X + r, Y);
-        p.arc(X, Y, r, 0, 2 * Math.PI);
-      }
-      ctx.fillStyle = color;
-      ctx.fill(p);
-    };
-    if (this.layers.steiner && mesh) dots(numInput, n, COLORS.steiner);
-    if (this.layers.points) dots(0, Math.min(numInput, n), COLORS.input);
-
-    if (mesh?.changed && mesh.changed.length > 0) {
-      const p = new Path2D();
-      for (const v of mesh.changed) {
-        if (v >= n) continue;
-        const X = xy[2 * v] as number;
-        const Y = xy[2 * v + 1] as number;
-        if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
-        p.moveTo(X + r + 3, Y);
-        p.arc(X, Y, r + 3, 0, 2 * Math.PI);
-      }
-      ctx.strokeStyle = COLORS.changed;
-      ctx.lineWidth = 1.6;
-      ctx.stroke(p);
-    }
-
-    for (const m of scene.markers) {
-      const X = sx(m.x);
-      const Y = sy(m.y);
-      const R = m.selected ? 11 : 7;
-      ctx.beginPath();
-      ctx.arc(X, Y, R, 0, 2 * Math.PI);
-      ctx.moveTo(X - R - 4, Y);
-      ctx.lineTo(X + R + 4, Y);
-      ctx.moveTo(X, Y - R - 4);
-      ctx.lineTo(X, Y + R + 4);
-      ctx.strokeStyle = COLORS.marker;
-      ctx.lineWidth = m.selected ? 2.5 : 1.6;
-      ctx.stroke();
-    }
-    this.onDraw?.();
-  }
 }
-
-/** World point of a screen position (exported for hit tests). */
-export function worldAt(cam: Camera, x: number, y: number): { x: number; y: number } {
-  const w = cam.toWorld(screen(x, y));
-  return { x: w.x, y: w.y };
-}
-
-export { world };

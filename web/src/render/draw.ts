@@ -1,0 +1,327 @@
+// Drawing a scene on a 2D context. Pure (no DOM, no globals): the render worker calls it on an
+// OffscreenCanvas, the main thread calls it on a plain canvas when OffscreenCanvas is missing.
+// Points are transformed to screen space in float64 on the CPU (large CG:SHOP coordinates would
+// jitter in a float32 canvas transform when zoomed in).
+
+import { forEachEdgeOnce } from './edges';
+
+export interface Mesh {
+  /** x, y per vertex (NaN = dead) */
+  positions: Float64Array;
+  numInput: number;
+  /** 3 ids per triangle (solver snapshots, verified solutions) */
+  triangles?: Uint32Array | undefined;
+  /** per triangle: 0 or obtuse corner + 1 */
+  obtuse?: Uint8Array | undefined;
+  /** edge pairs (dropped solutions that could not be triangulated) */
+  edges?: Uint32Array | undefined;
+  /** 3 ids per obtuse triangle (dropped solutions, from the verifier) */
+  obtuseTriangles?: Uint32Array | undefined;
+  /** vertices touched by the last step */
+  changed?: Uint32Array | undefined;
+  /** constrained (boundary/constraint) edge pairs of a solver snapshot; lets each triangle edge be drawn once */
+  constrained?: Uint32Array | undefined;
+}
+
+export interface Marker {
+  x: number;
+  y: number;
+  selected: boolean;
+}
+
+export interface Scene {
+  points: Float64Array;
+  boundary: Uint32Array;
+  constraints: Uint32Array;
+  mesh?: Mesh | undefined;
+  markers: Marker[];
+}
+
+export interface Layers {
+  triangles: boolean;
+  obtuse: boolean;
+  points: boolean;
+  steiner: boolean;
+  constraints: boolean;
+  boundary: boolean;
+}
+
+export const ALL_LAYERS: Layers = {
+  triangles: true,
+  obtuse: true,
+  points: true,
+  steiner: true,
+  constraints: true,
+  boundary: true,
+};
+
+/** The camera as the drawing needs it: CSS pixels per world unit, centre, viewport, dpr. */
+export interface View {
+  cx: number;
+  cy: number;
+  scale: number;
+  /** CSS pixels */
+  width: number;
+  height: number;
+  dpr: number;
+}
+
+export interface Palette {
+  background: string;
+  edge: string;
+  obtuse: string;
+  obtuseStroke: string;
+  boundary: string;
+  constraint: string;
+  input: string;
+  steiner: string;
+  changed: string;
+  marker: string;
+  hover: string;
+}
+
+export const LIGHT: Palette = {
+  background: '#ffffff',
+  edge: '#8a98ab',
+  obtuse: 'lightcoral',
+  obtuseStroke: '#c2413b',
+  boundary: '#1b2333',
+  constraint: '#0b8f55',
+  input: '#000000',
+  steiner: '#e0261b',
+  changed: '#f59e0b',
+  marker: '#c026d3',
+  hover: '#2f5bea',
+};
+
+export const DARK: Palette = {
+  background: '#11151c',
+  edge: '#5d6b80',
+  obtuse: '#8a2f2f',
+  obtuseStroke: '#f07a72',
+  boundary: '#e6ebf3',
+  constraint: '#34d399',
+  input: '#f2f4f8',
+  steiner: '#ff6b5e',
+  changed: '#fbbf24',
+  marker: '#e879f9',
+  hover: '#7aa2ff',
+};
+
+/** Hovered triangle, world coordinates x0, y0, x1, y1, x2, y2. */
+export type Highlight = readonly number[] | undefined;
+
+type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
+
+/** Screen position of a vertex given the view (exported for hit tests and SVG export). */
+export function toScreenX(v: View, x: number): number {
+  return v.width / 2 + (x - v.cx) * v.scale;
+}
+export function toScreenY(v: View, y: number): number {
+  return v.height / 2 - (y - v.cy) * v.scale;
+}
+
+/** Radius of a vertex dot for a mesh of `n` vertices (CSS pixels). */
+export function dotRadius(n: number): number {
+  return Math.max(1.6, Math.min(4, 40 / Math.sqrt(n + 1)));
+}
+
+/** Reusable per-frame buffer of screen coordinates. */
+export class ScreenBuffer {
+  xy = new Float64Array(0);
+  fill(pos: Float64Array, v: View): Float64Array {
+    const nc = pos.length;
+    if (this.xy.length < nc) this.xy = new Float64Array(Math.max(nc, 2 * this.xy.length));
+    const xy = this.xy;
+    const s = v.scale;
+    const ox = v.width / 2 - v.cx * s;
+    const oy = v.height / 2 + v.cy * s;
+    for (let i = 0; i + 1 < nc; i += 2) {
+      xy[i] = ox + (pos[i] as number) * s;
+      xy[i + 1] = oy - (pos[i + 1] as number) * s;
+    }
+    return xy;
+  }
+}
+
+/**
+ * Draws `scene` on `ctx` whose backing store is `view.width * dpr` x `view.height * dpr`.
+ * Path2D must exist in the calling realm (windows and workers both have it).
+ */
+export function drawScene(
+  ctx: Ctx2D,
+  view: View,
+  scene: Scene | undefined,
+  layers: Layers,
+  colors: Palette,
+  buf: ScreenBuffer,
+  highlight: Highlight = undefined,
+): void {
+  const dpr = view.dpr;
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.fillStyle = colors.background;
+  ctx.fillRect(0, 0, Math.round(view.width * dpr), Math.round(view.height * dpr));
+  if (!scene) return;
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.lineJoin = 'round';
+  ctx.lineCap = 'round';
+  const sx = (x: number): number => toScreenX(view, x);
+  const sy = (y: number): number => toScreenY(view, y);
+
+  const mesh = scene.mesh;
+  const pos = mesh ? mesh.positions : scene.points;
+  const xy = buf.fill(pos, view);
+  const seg = (p: Path2D, a: number, b: number): void => {
+    p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
+    p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
+  };
+
+  // Obtuse triangles (filled), then all triangle edges.
+  if (mesh) {
+    const obt = new Path2D();
+    const tri = mesh.triangles;
+    const obtuse = mesh.obtuse;
+    let anyObtuse = false;
+    const addTri = (p: Path2D, a: number, b: number, c: number): void => {
+      p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
+      p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
+      p.lineTo(xy[2 * c] as number, xy[2 * c + 1] as number);
+      p.closePath();
+    };
+    if (tri && obtuse && layers.obtuse) {
+      for (let t = 0; 3 * t + 2 < tri.length; t++) {
+        if ((obtuse[t] ?? 0) > 0) {
+          addTri(obt, tri[3 * t] as number, tri[3 * t + 1] as number, tri[3 * t + 2] as number);
+          anyObtuse = true;
+        }
+      }
+    }
+    if (mesh.obtuseTriangles && layers.obtuse && !(tri && obtuse)) {
+      const o = mesh.obtuseTriangles;
+      for (let i = 0; i + 2 < o.length; i += 3) {
+        addTri(obt, o[i] as number, o[i + 1] as number, o[i + 2] as number);
+        anyObtuse = true;
+      }
+    }
+    if (anyObtuse) {
+      ctx.fillStyle = colors.obtuse;
+      ctx.fill(obt);
+      ctx.strokeStyle = colors.obtuseStroke;
+      ctx.lineWidth = 0.8;
+      ctx.stroke(obt);
+    }
+    if (layers.triangles) {
+      // Each edge once, as a separate segment: with round caps the union of the segments is
+      // exactly the round-joined outline of every triangle (one closed contour per triangle
+      // made Chromium's stroking superlinear: ~100 ms for 3,200 triangles).
+      const edges = new Path2D();
+      const cons = mesh.constrained;
+      if (tri && !mesh.edges) forEachEdgeOnce(tri, cons, (a, b) => seg(edges, a, b));
+      if (mesh.edges) {
+        const e = mesh.edges;
+        for (let i = 0; i + 1 < e.length; i += 2) seg(edges, e[i] as number, e[i + 1] as number);
+      }
+      ctx.strokeStyle = colors.edge;
+      ctx.lineWidth = 0.8;
+      ctx.stroke(edges);
+      // Below one device pixel the canvas draws hairlines whose overlaps add up, so the old
+      // two copies of every inner edge showed darker: a second pass keeps that look.
+      if (cons && 0.8 * dpr < 1) ctx.stroke(edges);
+    }
+  }
+
+  if (highlight && highlight.length >= 6) {
+    const p = new Path2D();
+    p.moveTo(sx(highlight[0] as number), sy(highlight[1] as number));
+    p.lineTo(sx(highlight[2] as number), sy(highlight[3] as number));
+    p.lineTo(sx(highlight[4] as number), sy(highlight[5] as number));
+    p.closePath();
+    ctx.globalAlpha = 0.22;
+    ctx.fillStyle = colors.hover;
+    ctx.fill(p);
+    ctx.globalAlpha = 1;
+    ctx.strokeStyle = colors.hover;
+    ctx.lineWidth = 2;
+    ctx.stroke(p);
+  }
+
+  // Input geometry: constraints, then the boundary on top.
+  const ip = scene.points;
+  if (layers.constraints && scene.constraints.length > 0) {
+    const p = new Path2D();
+    const c = scene.constraints;
+    for (let i = 0; i + 1 < c.length; i += 2) {
+      const a = c[i] as number;
+      const b = c[i + 1] as number;
+      p.moveTo(sx(ip[2 * a] as number), sy(ip[2 * a + 1] as number));
+      p.lineTo(sx(ip[2 * b] as number), sy(ip[2 * b + 1] as number));
+    }
+    ctx.strokeStyle = colors.constraint;
+    ctx.lineWidth = 2.2;
+    ctx.stroke(p);
+  }
+  if (layers.boundary && scene.boundary.length > 0) {
+    const p = new Path2D();
+    const bd = scene.boundary;
+    for (let i = 0; i < bd.length; i++) {
+      const v = bd[i] as number;
+      const x = sx(ip[2 * v] as number);
+      const y = sy(ip[2 * v + 1] as number);
+      if (i === 0) p.moveTo(x, y);
+      else p.lineTo(x, y);
+    }
+    p.closePath();
+    ctx.strokeStyle = colors.boundary;
+    ctx.lineWidth = 2.6;
+    ctx.stroke(p);
+  }
+
+  // Vertices.
+  const n = pos.length / 2;
+  const numInput = mesh ? mesh.numInput : n;
+  const r = dotRadius(n);
+  const dots = (from: number, to: number, color: string): void => {
+    const p = new Path2D();
+    for (let v = from; v < to; v++) {
+      const X = xy[2 * v] as number;
+      const Y = xy[2 * v + 1] as number;
+      if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
+      p.moveTo(X + r, Y);
+      p.arc(X, Y, r, 0, 2 * Math.PI);
+    }
+    ctx.fillStyle = color;
+    ctx.fill(p);
+  };
+  if (layers.steiner && mesh) dots(numInput, n, colors.steiner);
+  if (layers.points) dots(0, Math.min(numInput, n), colors.input);
+
+  if (mesh?.changed && mesh.changed.length > 0) {
+    const p = new Path2D();
+    for (const v of mesh.changed) {
+      if (v >= n) continue;
+      const X = xy[2 * v] as number;
+      const Y = xy[2 * v + 1] as number;
+      if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
+      p.moveTo(X + r + 3, Y);
+      p.arc(X, Y, r + 3, 0, 2 * Math.PI);
+    }
+    ctx.strokeStyle = colors.changed;
+    ctx.lineWidth = 1.6;
+    ctx.stroke(p);
+  }
+
+  for (const m of scene.markers) {
+    const X = sx(m.x);
+    const Y = sy(m.y);
+    const R = m.selected ? 11 : 7;
+    ctx.beginPath();
+    ctx.arc(X, Y, R, 0, 2 * Math.PI);
+    ctx.moveTo(X - R - 4, Y);
+    ctx.lineTo(X + R + 4, Y);
+    ctx.moveTo(X, Y - R - 4);
+    ctx.lineTo(X, Y + R + 4);
+    ctx.strokeStyle = colors.marker;
+    ctx.lineWidth = m.selected ? 2.5 : 1.6;
+    ctx.stroke();
+  }
+}
