@@ -234,6 +234,61 @@ describe('nonobtuse web app', () => {
     await inkAtLeast(0.001, 'the canvas shows the triangulation');
   });
 
+  test('hovering a triangle shows its exact angle classes, degrees and edge kinds; the histogram counts every corner', async () => {
+    // The bottom triangle (0,0) (4,0) (2,2) of the verified square: 45°, 45°, 90° exactly.
+    const box = await page.locator('#canvas').boundingBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height * 0.75);
+    await page.waitForSelector('#inspect:not([hidden])');
+    const classes = await page.$$eval('#inspect tr', (rows) => rows.map((r) => r.dataset.class).sort());
+    assert.deepEqual(classes, ['acute', 'acute', 'right']);
+    const text = await page.textContent('#inspect');
+    assert.match(text, /90\.00°/);
+    assert.match(text, /45\.00°/);
+    assert.match(text, /exact/);
+    const kinds = await page.$$eval('#inspect .edge', (e) => e.map((x) => x.dataset.kind).sort());
+    assert.deepEqual(kinds, ['boundary', 'interior', 'interior']);
+    const cursor = /x (\S+)\s+y (\S+)/.exec(await page.textContent('#cursor'));
+    assert.ok(cursor && Math.abs(Number(cursor[1]) - 2) < 0.05 && Number(cursor[2]) > 0 && Number(cursor[2]) < 2, `cursor readout ${cursor}`);
+    // 4 triangles = 12 corners, none obtuse: the > 90° bins are empty.
+    await page.waitForFunction(() => document.getElementById('histogram')?.dataset.corners === '12');
+    assert.equal(await page.getAttribute('#histogram', 'data-obtuse'), '0');
+    assert.match(await page.textContent('#h-summary'), /max 90\.0°/);
+    // Leaving the canvas hides the panel.
+    await page.mouse.move(5, 5);
+    await page.waitForSelector('#inspect', { state: 'hidden' });
+  });
+
+  test('the view exports as SVG, layers toggle by checkbox and key, the help lists the shortcuts', async () => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#svg')]);
+    assert.equal(dl.suggestedFilename(), 'tiny_square_4.svg');
+    const file = join(scratch, 'view.svg');
+    await dl.saveAs(file);
+    const svg = readFileSync(file, 'utf8');
+    assert.match(svg, /^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
+    assert.match(svg, /<polygon class="boundary"/);
+    const edges = /<path class="edges" d="([^"]*)"/.exec(svg)?.[1] ?? '';
+    assert.equal(edges.match(/M/g)?.length, 8, 'four sides and four spokes, each once');
+    assert.equal(svg.match(/<circle/g)?.length, 5);
+    // Key 1 toggles the triangle layer (checkbox follows), the export follows the layers.
+    await page.evaluate(() => document.activeElement?.blur());
+    await page.keyboard.press('1');
+    assert.equal(await page.isChecked('#l-tri'), false);
+    const [dl2] = await Promise.all([page.waitForEvent('download'), page.keyboard.press('e')]);
+    const file2 = join(scratch, 'view2.svg');
+    await dl2.saveAs(file2);
+    assert.doesNotMatch(readFileSync(file2, 'utf8'), /class="edges"/);
+    await page.click('#l-tri');
+    assert.equal(await page.isChecked('#l-tri'), true);
+    // Help overlay from ?, closed with Escape.
+    await page.keyboard.press('?');
+    await page.waitForSelector('#help-overlay:not([hidden])');
+    const rows = await page.$$eval('#help-table tr', (r) => r.map((x) => x.textContent));
+    assert.ok(rows.length >= 15, `the help lists the shortcuts (${rows.length})`);
+    assert.ok(rows.some((r) => /SVG/.test(r)));
+    await page.keyboard.press('Escape');
+    await page.waitForSelector('#help-overlay', { state: 'hidden' });
+  });
+
   test('a broken solution lists its errors, marks them and zooms on click', async () => {
     await dropFiles([{ name: 'tiny_square_4.crossing.solution.json', data: fixture('tiny_square_4.crossing.solution.json') }]);
     await page.waitForSelector('#verdict[data-state="invalid"]');
@@ -334,6 +389,58 @@ describe('nonobtuse web app', () => {
     assert.match(await page.textContent('#verdict'), /verified/);
   });
 
+  test('a dropped verified solution seeds the solver (warm start) and the result is verified', async () => {
+    const uid = 'point-set_10_c04b0024';
+    const name = `${uid}.solution.json`;
+    const file = JSON.parse(fixture(name));
+    const steiner = file.steiner_points_x.length;
+    await dropFiles([{ name, data: fixture(name) }]);
+    await page.waitForFunction((n) => document.getElementById('verdict')?.textContent?.includes(`(${n})`), name);
+    assert.equal(await page.getAttribute('#verdict', 'data-state'), 'verified');
+    assert.match(await page.textContent('#verdict'), new RegExp(`0 obtuse · ${steiner} Steiner`));
+    await page.fill('#budget', '2');
+    await page.selectOption('#speed', { index: 3 });
+    await page.click('#improve');
+    // The search starts from the file's triangulation, not from the bare instance (whose
+    // triangulation has no Steiner points and obtuse triangles).
+    await page.waitForFunction((n) =>
+      [...document.querySelectorAll('#messages li')].some((li) => li.textContent?.includes(`warm start from ${n}`)), name);
+    const msg = (await messages()).find((m) => m.includes(`warm start from ${name}`));
+    assert.match(msg, new RegExp(`starts at 0 obtuse · ${steiner} Steiner`));
+    await page.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 60_000 });
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+    const out = join(scratch, `warm-${name}`);
+    await dl.saveAs(out);
+    const report = cliVerify(join(FIX, `${uid}.instance.json`), out);
+    assert.equal(report.obtuse_triangles, 0);
+    assert.ok(report.steiner_points <= steiner, `no worse than the start (${report.steiner_points} <= ${steiner})`);
+    // The histogram of the finished view agrees with the verifier: 3 corners per triangle, none obtuse.
+    await page.waitForFunction((n) => document.getElementById('histogram')?.dataset.corners === String(3 * n), report.triangles);
+    assert.equal(await page.getAttribute('#histogram', 'data-obtuse'), '0');
+  });
+
+  test('while paused at the start the histogram counts exactly the obtuse triangles the solver reports', async () => {
+    await dropFiles([{ name: CHALLENGE[2], data: fixture(CHALLENGE[2]) }]);
+    const uid = 'simple-polygon-exterior_10_310dc6c7';
+    await page.waitForSelector(`#instances li[data-uid="${uid}"]`);
+    await selectInstance(uid);
+    await page.click('#step'); // starts paused and does one move
+    await page.waitForSelector(`#instances li[data-uid="${uid}"][data-status="paused"]`);
+    // The drawn state's obtuse count (view subtitle, from the same progress message as the snapshot).
+    const drawnObtuse = () => /#obtuse (\d+)/.exec(document.getElementById('view-sub')?.textContent ?? '')?.[1];
+    await page.waitForFunction(drawnObtuse);
+    await page.waitForFunction(
+      () =>
+        document.getElementById('histogram')?.dataset.obtuse ===
+        /#obtuse (\d+)/.exec(document.getElementById('view-sub')?.textContent ?? '')?.[1],
+    );
+    const obtuse = Number(await page.evaluate(drawnObtuse));
+    const over = await page.$$eval('#histogram .hbar.over.nonzero', (b) => b.length);
+    assert.equal(obtuse > 0, over > 0, `obtuse ${obtuse}, non-empty > 90° bins ${over}`);
+    await page.click('#stop');
+    await page.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"], #instances li[data-uid="${uid}"][data-status="failed"]`, { timeout: 60_000 });
+  });
+
   test('a zip of three instances is solved on the pool and downloaded as a zip of three verified solutions', async () => {
     // A fresh page: the three instances come only from the zip.
     await page.reload();
@@ -362,6 +469,46 @@ describe('nonobtuse web app', () => {
       cliVerify(join(FIX, n), out);
     }
     assert.ok(names.every((n) => !n.includes('/')), 'all entries at the zip root');
+  });
+
+  test('dark mode: the toggle switches page and canvas, and the choice survives a reload', async () => {
+    const bg = async () => {
+      const png = await page.locator('#canvas').screenshot({ clip: undefined });
+      return page.evaluate(async (b64) => {
+        const bin = atob(b64);
+        const bytes = new Uint8Array(bin.length);
+        for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+        const img = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+        const c = new OffscreenCanvas(img.width, img.height);
+        const ctx = c.getContext('2d');
+        ctx.drawImage(img, 0, 0);
+        const d = ctx.getImageData(2, img.height - 2, 1, 1).data;
+        return d[0] + d[1] + d[2];
+      }, png.toString('base64'));
+    };
+    const initial = await page.getAttribute('html', 'data-theme');
+    assert.equal(initial, 'light', 'headless Chromium prefers light');
+    const f0 = await frames();
+    await page.click('#theme');
+    assert.equal(await page.getAttribute('html', 'data-theme'), 'dark');
+    await frameAfter(f0);
+    let dark = await bg();
+    for (let i = 0; i < 20 && dark > 200; i++) {
+      await page.waitForTimeout(100);
+      dark = await bg();
+    }
+    assert.ok(dark < 200, `the canvas background is dark (${dark})`);
+    await page.reload();
+    await page.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+    assert.equal(await page.getAttribute('html', 'data-theme'), 'dark', 'remembered in localStorage');
+    await page.keyboard.press('d');
+    assert.equal(await page.getAttribute('html', 'data-theme'), 'light');
+    let light = await bg();
+    for (let i = 0; i < 20 && light < 600; i++) {
+      await page.waitForTimeout(100);
+      light = await bg();
+    }
+    assert.ok(light >= 600, `the canvas background is light again (${light})`);
   });
 
   test('without OffscreenCanvas (?render=main) the main thread draws the same view', async () => {

@@ -49,7 +49,14 @@ describe('downloadable', () => {
   it('offers only a solution that passed the verifier', () => {
     const it1 = newItem(1, 'f', '{}', drawing);
     expect(downloadable(it1)).toBeUndefined();
-    const verified = { positions: new Float64Array(), edges: new Uint32Array(), numInput: 3 };
+    const verified = {
+      positions: new Float64Array(),
+      edges: new Uint32Array(),
+      numInput: 3,
+      triangles: new Uint32Array(),
+      angles: new Uint8Array(),
+      edgeKinds: new Uint8Array(),
+    };
     it1.solution = { json: '{}', verified: { ...verified, report: report(false) } };
     expect(downloadable(it1)).toBeUndefined();
     it1.solution = { json: '{"ok":1}', verified: { ...verified, report: report(true) } };

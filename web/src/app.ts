@@ -4,8 +4,20 @@
 import { fileSource, loadSources, type Source } from './io/load';
 import { solutionFileName } from './io/schema';
 import { writeZip } from './io/zip';
+import { DARK, LIGHT } from './render/draw';
+import {
+  type Inspectable,
+  type TriangleInfo,
+  angleHistogram,
+  findTriangle,
+  meshOfVerified,
+  triangleInfo,
+} from './render/inspect';
 import type { Marker, Mesh, Scene } from './render/renderer';
 import { Renderer } from './render/renderer';
+import { sceneToSvg } from './render/svg';
+import { type Action, SHORTCUTS, actionFor } from './ui/shortcuts';
+import { type Theme, initialTheme, otherTheme, saveTheme } from './ui/theme';
 import {
   type Item,
   countsLabel,
@@ -82,11 +94,27 @@ export class App {
   private uiTimer: ReturnType<typeof setTimeout> | undefined;
   private lastUi = 0;
   private readonly pendingRows = new Set<Item>();
+  /** what is drawn now (for hover, histogram and SVG export) */
+  private scene: Scene | undefined;
+  private mesh: Inspectable | undefined;
+  private pointer: { x: number; y: number } | undefined;
+  private hovered = -1;
+  private hoverFrame = 0;
+  private histTimer: ReturnType<typeof setTimeout> | undefined;
+  private lastHist = -Infinity;
+  private histBars: HTMLDivElement[] = [];
+  private theme: Theme = 'light';
 
   constructor() {
     this.renderer = new Renderer($('canvas') as HTMLCanvasElement);
     this.renderer.onPointer = (x, y) => {
-      $('cursor').textContent = `x ${fmtCoord(x)}   y ${fmtCoord(y)}`;
+      setText($('cursor'), `x ${fmtCoord(x)}   y ${fmtCoord(y)}`);
+      this.pointer = { x, y };
+      this.scheduleHover();
+    };
+    this.renderer.onLeave = () => {
+      this.pointer = undefined;
+      this.scheduleHover();
     };
     this.renderer.onDrawn = (frames) => {
       $('canvas').dataset['frames'] = String(frames);
@@ -106,9 +134,192 @@ export class App {
     });
     // Ask the helper worker for the engine version (and surface a load failure early).
     this.probeEngine();
+    this.installTheme();
+    this.installHistogram();
     this.installControls();
+    this.installHelp();
     this.installDrop();
     this.refreshControls();
+  }
+
+  // --- theme ------------------------------------------------------------------------------
+
+  private storage(): Storage | undefined {
+    try {
+      return window.localStorage;
+    } catch {
+      return undefined;
+    }
+  }
+
+  private installTheme(): void {
+    const media = window.matchMedia?.('(prefers-color-scheme: dark)');
+    this.applyTheme(initialTheme(this.storage(), media?.matches ?? false));
+    media?.addEventListener('change', (e) => {
+      // Follow the system only while the user has not chosen.
+      if (this.storage()?.getItem('nonobtuse.theme') == null) this.applyTheme(e.matches ? 'dark' : 'light');
+    });
+    $('theme').addEventListener('click', () => this.toggleTheme());
+  }
+
+  private applyTheme(t: Theme): void {
+    this.theme = t;
+    document.documentElement.dataset['theme'] = t;
+    this.renderer.setPalette(t === 'dark' ? DARK : LIGHT);
+    $('theme').setAttribute('aria-pressed', String(t === 'dark'));
+  }
+
+  private toggleTheme(): void {
+    const t = otherTheme(this.theme);
+    saveTheme(this.storage(), t);
+    this.applyTheme(t);
+  }
+
+  // --- help -------------------------------------------------------------------------------
+
+  private installHelp(): void {
+    const table = $('help-table');
+    for (const s of SHORTCUTS) {
+      const tr = el('tr');
+      const k = el('td');
+      k.append(el('kbd', undefined, s.label));
+      tr.append(k, el('td', undefined, s.description));
+      table.append(tr);
+    }
+    $('help').addEventListener('click', () => this.toggleHelp());
+    $('help-close').addEventListener('click', () => this.toggleHelp(false));
+    $('help-overlay').addEventListener('click', (e) => {
+      if (e.target === $('help-overlay')) this.toggleHelp(false);
+    });
+  }
+
+  private toggleHelp(show?: boolean): void {
+    const o = $('help-overlay');
+    const open = show ?? o.hidden;
+    o.hidden = !open;
+    if (open) $('help-close').focus();
+  }
+
+  // --- hover inspection ---------------------------------------------------------------------
+
+  private scheduleHover(): void {
+    if (this.hoverFrame !== 0) return;
+    this.hoverFrame = requestAnimationFrame(() => {
+      this.hoverFrame = 0;
+      this.updateHover(false);
+    });
+  }
+
+  /** Finds the triangle under the pointer; `force` re-reads it after the mesh changed. */
+  private updateHover(force: boolean): void {
+    const m = this.mesh;
+    const p = this.pointer;
+    const t = m?.triangles && p ? findTriangle(m.positions, m.triangles, p.x, p.y) : -1;
+    if (t === this.hovered && !force) return;
+    this.hovered = t;
+    const info = m && t >= 0 ? triangleInfo(m, t) : undefined;
+    this.renderer.setHighlight(info?.coords);
+    this.showInspection(info);
+  }
+
+  private showInspection(info: TriangleInfo | undefined): void {
+    const box = $('inspect');
+    if (!info) {
+      box.hidden = true;
+      box.textContent = '';
+      delete box.dataset['triangle'];
+      return;
+    }
+    const numInput = this.mesh?.numInput ?? 0;
+    const name = (v: number): string => (v < numInput ? `p${v}` : `s${v - numInput}`);
+    box.textContent = '';
+    box.dataset['triangle'] = String(info.index);
+    box.append(
+      el(
+        'div',
+        'inspect-head',
+        `triangle ${name(info.vertices[0])} ${name(info.vertices[1])} ${name(info.vertices[2])}`,
+      ),
+    );
+    const table = el('table');
+    for (let k = 0; k < 3; k++) {
+      const cls = info.classes[k] as string;
+      const tr = el('tr', `corner ${cls}`);
+      tr.dataset['class'] = cls;
+      tr.append(
+        el('td', undefined, `∠${name(info.vertices[k] as number)}`),
+        el('td', 'num', `${(info.degrees[k] as number).toFixed(2)}°`),
+        el('td', 'cls', cls),
+      );
+      table.append(tr);
+    }
+    box.append(table);
+    const edges = el('div', 'inspect-edges');
+    for (let k = 0; k < 3; k++) {
+      const a = name(info.vertices[k] as number);
+      const b = name(info.vertices[(k + 1) % 3] as number);
+      const kind = info.edges[k] as string;
+      const span = el('span', `edge ${kind}`, `${a}–${b} ${kind}`);
+      span.dataset['kind'] = kind;
+      edges.append(span);
+    }
+    box.append(edges);
+    box.append(
+      el(
+        'div',
+        'inspect-note muted',
+        info.full
+          ? 'classes exact (verified solution, rational dot products); degrees are floats'
+          : 'obtuse corner exact (solver state); acute vs right once verified; degrees are floats',
+      ),
+    );
+    box.hidden = false;
+  }
+
+  // --- angle histogram ----------------------------------------------------------------------
+
+  private installHistogram(): void {
+    const h = $('histogram');
+    for (let i = 0; i < 18; i++) {
+      const bar = el('div', i >= 9 ? 'hbar over' : 'hbar');
+      bar.title = `${i * 10}–${i * 10 + 10}°`;
+      bar.style.height = '0%';
+      h.append(bar);
+      this.histBars.push(bar);
+    }
+  }
+
+  /** The histogram follows the drawn mesh, refreshed at most a few times per second. */
+  private scheduleHistogram(): void {
+    if (this.histTimer !== undefined) return;
+    const wait = Math.max(0, this.lastHist + UI_INTERVAL_MS - performance.now());
+    this.histTimer = setTimeout(() => {
+      this.histTimer = undefined;
+      this.lastHist = performance.now();
+      this.updateHistogram();
+    }, wait);
+  }
+
+  private updateHistogram(): void {
+    const h = $('histogram');
+    const m = this.mesh;
+    const hist = m?.triangles ? angleHistogram(m) : undefined;
+    const max = hist ? Math.max(1, ...hist.bins) : 1;
+    this.histBars.forEach((bar, i) => {
+      const n = hist?.bins[i] ?? 0;
+      const height = `${((100 * n) / max).toFixed(1)}%`;
+      if (bar.style.height !== height) bar.style.height = height;
+      bar.title = `${i * 10}–${i * 10 + 10}°: ${n} corner${n === 1 ? '' : 's'}`;
+      bar.classList.toggle('nonzero', n > 0);
+    });
+    h.dataset['obtuse'] = hist ? String(hist.obtuse) : '';
+    h.dataset['corners'] = hist ? String(hist.corners) : '';
+    setText(
+      $('h-summary'),
+      hist && hist.corners > 0
+        ? `min ${hist.minDeg.toFixed(1)}° · max ${hist.maxDeg.toFixed(1)}° · ${hist.obtuse} > 90°`
+        : '',
+    );
   }
 
   // --- engine ---------------------------------------------------------------------------
@@ -355,9 +566,10 @@ export class App {
     };
   }
 
-  private start(item: Item, paused: boolean): void {
+  private start(item: Item, paused: boolean, from?: { json: string; name: string }): void {
     if (item.status === 'running' || item.status === 'paused' || item.status === 'queued') return;
     const opts = this.options();
+    item.startedFrom = from?.name;
     item.jobId = this.nextJob++;
     item.budgetMs = opts.timeLimitMs;
     item.status = 'queued';
@@ -367,7 +579,13 @@ export class App {
     item.error = undefined;
     item.view = 'solver';
     if (item === this.selected) this.pool.setLive(item.jobId);
-    this.pool.enqueue({ id: item.jobId, instanceJson: item.instanceJson, options: opts, paused });
+    this.pool.enqueue({
+      id: item.jobId,
+      instanceJson: item.instanceJson,
+      options: opts,
+      paused,
+      ...(from ? { startJson: from.json } : {}),
+    });
     this.updateRow(item);
     if (item === this.selected) {
       this.redraw(false);
@@ -385,6 +603,13 @@ export class App {
     const prevStatus = item.status;
     switch (reply.type) {
       case 'progress':
+        if (item.progress === undefined && item.startedFrom !== undefined) {
+          this.log(
+            'info',
+            item.uid,
+            `warm start from ${item.startedFrom}: starts at ${countsLabel(reply.progress.obtuse, reply.progress.steiner)}`,
+          );
+        }
         item.progress = reply.progress;
         item.status = reply.paused ? 'paused' : 'running';
         if (reply.snapshot) {
@@ -497,32 +722,146 @@ export class App {
       }
     });
     $('download').addEventListener('click', () => this.downloadSelected());
+    $('improve').addEventListener('click', () => this.improve());
+    $('svg').addEventListener('click', () => this.exportSvg());
     $('download-all').addEventListener('click', () => this.downloadAll());
     $('fit').addEventListener('click', () => this.renderer.fit());
     $('clear-messages').addEventListener('click', () => {
       $('messages').textContent = '';
     });
-    const layer = (id: string, key: 'triangles' | 'obtuse' | 'steiner'): void => {
+    for (const [id, key] of LAYER_BOXES) {
       const box = $(id) as HTMLInputElement;
       box.addEventListener('change', () => {
         this.renderer.setLayer(key, box.checked);
       });
-    };
-    layer('l-tri', 'triangles');
-    layer('l-obtuse', 'obtuse');
-    layer('l-steiner', 'steiner');
+    }
     document.addEventListener('keydown', (e) => {
       const t = e.target as HTMLElement | null;
-      if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
-      if (e.key === 'f') this.renderer.fit();
-      else if (e.key === ' ' && this.selected) {
-        e.preventDefault();
-        const s = this.selected.status;
-        if (s === 'running') this.control('pause');
-        else if (s === 'paused') this.control('resume');
-        else this.start(this.selected, false);
-      } else if (e.key === 's' && this.selected?.status === 'paused') this.control('step');
+      const action = actionFor({
+        key: e.key,
+        ctrlKey: e.ctrlKey,
+        metaKey: e.metaKey,
+        altKey: e.altKey,
+        targetTag: t?.tagName,
+        targetType: t instanceof HTMLInputElement ? t.type : undefined,
+      });
+      if (!action) return;
+      // With the help open, only closing it (or toggling it) does anything.
+      if (!$('help-overlay').hidden && action !== 'help' && action !== 'close') return;
+      e.preventDefault();
+      this.runAction(action);
     });
+  }
+
+  private runAction(action: Action): void {
+    const it = this.selected;
+    const toggleLayer = (key: (typeof LAYER_BOXES)[number][1]): void => {
+      const entry = LAYER_BOXES.find((l) => l[1] === key);
+      if (!entry) return;
+      const box = $(entry[0]) as HTMLInputElement;
+      box.checked = !box.checked;
+      this.renderer.setLayer(key, box.checked);
+    };
+    const pan = 80;
+    switch (action) {
+      case 'help':
+        this.toggleHelp();
+        return;
+      case 'close':
+        this.toggleHelp(false);
+        return;
+      case 'open':
+        ($('file-input') as HTMLInputElement).click();
+        return;
+      case 'fit':
+        this.renderer.fit();
+        return;
+      case 'run':
+        if (!it) return;
+        if (it.status === 'running') this.control('pause');
+        else if (it.status === 'paused') this.control('resume');
+        else if (it.status !== 'queued') this.start(it, false);
+        return;
+      case 'step':
+        ($('step') as HTMLButtonElement).click();
+        return;
+      case 'stop':
+        this.control('stop');
+        return;
+      case 'improve':
+        this.improve();
+        return;
+      case 'zoom-in':
+        this.renderer.zoom(1.25);
+        return;
+      case 'zoom-out':
+        this.renderer.zoom(0.8);
+        return;
+      case 'pan-left':
+        this.renderer.pan(pan, 0);
+        return;
+      case 'pan-right':
+        this.renderer.pan(-pan, 0);
+        return;
+      case 'pan-up':
+        this.renderer.pan(0, pan);
+        return;
+      case 'pan-down':
+        this.renderer.pan(0, -pan);
+        return;
+      case 'layer-triangles':
+        toggleLayer('triangles');
+        return;
+      case 'layer-obtuse':
+        toggleLayer('obtuse');
+        return;
+      case 'layer-steiner':
+        toggleLayer('steiner');
+        return;
+      case 'layer-points':
+        toggleLayer('points');
+        return;
+      case 'layer-constraints':
+        toggleLayer('constraints');
+        return;
+      case 'layer-boundary':
+        toggleLayer('boundary');
+        return;
+      case 'theme':
+        this.toggleTheme();
+        return;
+      case 'svg':
+        this.exportSvg();
+        return;
+      case 'download':
+        this.downloadSelected();
+        return;
+    }
+  }
+
+  /** Warm start: the solver continues from the shown verified solution. */
+  private improve(): void {
+    const it = this.selected;
+    const v = this.viewed();
+    if (!it || !v || !v.verified.report.valid) return;
+    const json = it.view === 'imported' && it.imported ? it.imported.json : it.solution?.json;
+    if (json === undefined) return;
+    const r = v.verified.report;
+    this.log('info', it.uid, `improving ${v.label} (${countsLabel(r.obtuse_triangles, r.steiner_points)}) with the solver`);
+    this.start(it, false, { json, name: v.label });
+  }
+
+  private exportSvg(): void {
+    const it = this.selected;
+    if (!it || !this.scene) return;
+    const svg = sceneToSvg(
+      this.scene,
+      this.renderer.view(),
+      this.renderer.layers,
+      this.theme === 'dark' ? DARK : LIGHT,
+      `${it.uid} — ${$('view-sub').textContent ?? ''}`,
+    );
+    download(`${it.uid}.svg`, svg, 'image/svg+xml');
   }
 
   private control(action: 'pause' | 'resume' | 'step' | 'stop'): void {
@@ -555,6 +894,9 @@ export class App {
       (x) => x.status === 'loaded' || x.status === 'error' || x.status === 'failed',
     );
     ($('download') as HTMLButtonElement).disabled = !it || !downloadable(it);
+    const shown = this.viewed();
+    ($('improve') as HTMLButtonElement).disabled = !it || active || !shown || !shown.verified.report.valid;
+    ($('svg') as HTMLButtonElement).disabled = !it;
     ($('download-all') as HTMLButtonElement).disabled = !this.items.some((x) => downloadable(x));
     ($('start') as HTMLButtonElement).textContent = it && (s === 'verified' || s === 'failed') ? 'Restart' : 'Start';
     this.updateStats();
@@ -674,22 +1016,26 @@ export class App {
     const canvas = $('canvas');
     $('placeholder').classList.toggle('hidden', !!it);
     if (!it) {
+      this.scene = undefined;
+      this.mesh = undefined;
       this.renderer.setScene(undefined, false);
+      this.scheduleHistogram();
       return;
     }
     let mesh: Mesh | undefined;
     const markers: Marker[] = [];
     let sub = '';
+    const finished = it.status === 'verified' || it.status === 'failed';
     if (it.view === 'imported' && it.imported) {
       const v = it.imported.verified;
-      mesh = {
-        positions: v.positions,
-        numInput: v.numInput,
-        edges: v.edges,
-        obtuseTriangles: Uint32Array.from(v.report.obtuse.flat()),
-      };
+      mesh = meshOfVerified(v);
       const r = v.report;
       sub = `${it.imported.name} · ${r.valid ? countsLabel(r.obtuse_triangles, r.steiner_points) : plural(r.errors.length, 'error')}`;
+    } else if (finished && it.solution && it.solution.verified.report.valid) {
+      // A finished search shows exactly the verified solution that is offered for download.
+      mesh = meshOfVerified(it.solution.verified);
+      const r = it.solution.verified.report;
+      sub = `#obtuse ${r.obtuse_triangles} · #Steiner ${r.steiner_points} · verified`;
     } else if (it.snapshot) {
       const s = it.snapshot;
       mesh = {
@@ -728,7 +1074,14 @@ export class App {
     canvas.dataset['uid'] = it.uid;
     canvas.dataset['snapshots'] = String(it.snapshots);
     canvas.dataset['mesh'] = mesh ? meshDigest(mesh) : '';
+    this.scene = scene;
+    const meshChanged = mesh !== this.mesh;
+    this.mesh = mesh;
     this.renderer.setScene(scene, refit);
+    if (meshChanged) {
+      this.scheduleHistogram();
+      if (this.pointer || this.hovered >= 0) this.updateHover(true);
+    }
   }
 
   // --- downloads --------------------------------------------------------------------------
@@ -751,6 +1104,16 @@ export class App {
     this.log('info', undefined, `downloaded a zip of ${files.length} verified solution${files.length === 1 ? '' : 's'}`);
   }
 }
+
+/** Layer checkboxes and the renderer layer each one drives. */
+const LAYER_BOXES = [
+  ['l-tri', 'triangles'],
+  ['l-obtuse', 'obtuse'],
+  ['l-steiner', 'steiner'],
+  ['l-points', 'points'],
+  ['l-constraints', 'constraints'],
+  ['l-boundary', 'boundary'],
+] as const;
 
 function plural(n: number, word: string): string {
   return `${n} ${word}${n === 1 ? '' : 's'}`;

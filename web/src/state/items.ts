@@ -29,6 +29,8 @@ export interface Item {
   imported: (Checked & { name: string }) | undefined;
   view: 'solver' | 'imported';
   error: string | undefined;
+  /** name of the solution the current search was warm-started from */
+  startedFrom: string | undefined;
 }
 
 export function newItem(key: number, name: string, instanceJson: string, drawing: InstanceDrawing): Item {
@@ -48,6 +50,7 @@ export function newItem(key: number, name: string, instanceJson: string, drawing
     imported: undefined,
     view: 'solver',
     error: undefined,
+    startedFrom: undefined,
   };
 }
 

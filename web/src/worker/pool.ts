@@ -18,6 +18,8 @@ export interface JobSpec {
   instanceJson: string;
   options: SolveOptions;
   paused: boolean;
+  /** warm start from this solution (official JSON) */
+  startJson?: string | undefined;
 }
 
 export interface PoolEvents {
@@ -181,6 +183,7 @@ export class SolverPool {
         pace: this.pace,
         paused: next.paused,
         live: next.id === this.liveId,
+        ...(next.startJson !== undefined ? { startJson: next.startJson } : {}),
       });
     }
   }

@@ -74,7 +74,20 @@ export interface Verified {
   /** pairs of indices into positions */
   edges: Uint32Array;
   numInput: number;
+  /** a valid solution's triangles, 3 CCW indices into positions each (empty when invalid) */
+  triangles: Uint32Array;
+  /** per triangle corner: exact angle class (ANGLE_ACUTE / ANGLE_RIGHT / ANGLE_OBTUSE) */
+  angles: Uint8Array;
+  /** per triangle edge k = (corner k, corner k+1): EDGE_INTERIOR / EDGE_BOUNDARY / EDGE_CONSTRAINT */
+  edgeKinds: Uint8Array;
 }
+
+export const ANGLE_ACUTE = 0;
+export const ANGLE_RIGHT = 1;
+export const ANGLE_OBTUSE = 2;
+export const EDGE_INTERIOR = 0;
+export const EDGE_BOUNDARY = 1;
+export const EDGE_CONSTRAINT = 2;
 
 export interface SolveOptions {
   seed: number;
@@ -102,6 +115,8 @@ export type Request =
       pace: Pace;
       paused: boolean;
       live: boolean;
+      /** warm start: the search continues from this solution (official JSON) */
+      startJson?: string | undefined;
     }
   | { type: 'control'; id: number; action: Control }
   | { type: 'pace'; id: number; pace: Pace }
@@ -149,6 +164,9 @@ export function transferables(reply: Reply): ArrayBuffer[] {
     if (!v) return;
     add(v.positions);
     add(v.edges);
+    add(v.triangles);
+    add(v.angles);
+    add(v.edgeKinds);
   };
   switch (reply.type) {
     case 'parsed':

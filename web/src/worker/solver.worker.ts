@@ -218,10 +218,11 @@ function handle(req: Request): void {
       }
       let solver: Solver;
       try {
-        solver = new Solver(req.instanceJson, {
-          seed: req.options.seed,
-          timeLimitMs: req.options.timeLimitMs,
-        });
+        const opts = { seed: req.options.seed, timeLimitMs: req.options.timeLimitMs };
+        solver =
+          req.startJson !== undefined
+            ? Solver.fromSolution(req.instanceJson, req.startJson, opts)
+            : new Solver(req.instanceJson, opts);
       } catch (err) {
         if (isCrash(err)) crash(err);
         post({ type: 'error', id: req.id, message: message(err) });
@@ -242,8 +243,23 @@ function handle(req: Request): void {
         finished: false,
       };
       job = j;
-      if (j.paused) postPaused(j);
-      else schedule(j);
+      if (j.paused) {
+        postPaused(j);
+      } else {
+        // The starting state right away (a warm start shows the solution it continues from).
+        try {
+          const p = progressOf(j, j.solver.progress() as Progress);
+          const reply: Reply = { type: 'progress', id: j.id, progress: p, paused: false };
+          if (j.live) reply.snapshot = snapshotOf(j);
+          j.lastPost = performance.now();
+          post(reply);
+        } catch (err) {
+          if (isCrash(err)) crash(err);
+          fail(j, err);
+          return;
+        }
+        schedule(j);
+      }
       return;
     }
     case 'control': {
