@@ -253,6 +253,7 @@ describe('nonobtuse web app', () => {
     await page.waitForFunction(() => document.getElementById('histogram')?.dataset.corners === '12');
     assert.equal(await page.getAttribute('#histogram', 'data-obtuse'), '0');
     assert.match(await page.textContent('#h-summary'), /max 90\.0°/);
+    await page.screenshot({ path: join(OUT, 'hover.png') });
     // Leaving the canvas hides the panel.
     await page.mouse.move(5, 5);
     await page.waitForSelector('#inspect', { state: 'hidden' });
@@ -498,6 +499,7 @@ describe('nonobtuse web app', () => {
       dark = await bg();
     }
     assert.ok(dark < 200, `the canvas background is dark (${dark})`);
+    await page.screenshot({ path: join(OUT, 'dark.png') });
     await page.reload();
     await page.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
     assert.equal(await page.getAttribute('html', 'data-theme'), 'dark', 'remembered in localStorage');
