@@ -3,7 +3,11 @@
 //! best known counts.
 //!
 //! `cargo run --release -p nonobtuse-solver --example improve_bench -- [--time S] [--seed N]
-//! [--set FILE] [--out DIR] [INSTANCE_FILE_OR_UID...]`
+//! [--set FILE] [--out DIR] [--cache DIR] [INSTANCE_FILE_OR_UID...]`
+//!
+//! With `--cache DIR` the constructed solutions are stored in (and later read from)
+//! `DIR/<uid>.seed<N>.constructed.json`, so repeated runs skip construction (`c_ms` is then
+//! the load time).
 //!
 //! With `--out DIR` each verified improved solution is written to
 //! `DIR/<uid>.solution.json`.
@@ -54,12 +58,33 @@ fn best_known() -> BTreeMap<String, usize> {
     out
 }
 
+/// Runs the session to its first non-obtuse state (or the end of construction).
+fn construct(inst: &Instance, seed: u64) -> Option<nonobtuse_model::Solution> {
+    let mut session = Session::new(
+        inst,
+        SolverOptions {
+            seed,
+            time_limit_ms: f64::INFINITY,
+            max_steps: None,
+        },
+    )
+    .expect("session");
+    loop {
+        let p = session.step_units(1);
+        if p.phase != Phase::Construct || p.done {
+            break;
+        }
+    }
+    session.best_solution()
+}
+
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut time_s = 10.0;
     let mut seed = 0u64;
     let mut set: Option<String> = None;
     let mut out_dir: Option<PathBuf> = None;
+    let mut cache: Option<PathBuf> = None;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -73,6 +98,10 @@ fn main() {
             }
             "--out" => {
                 out_dir = Some(PathBuf::from(&args[i + 1]));
+                args.drain(i..i + 2);
+            }
+            "--cache" => {
+                cache = Some(PathBuf::from(&args[i + 1]));
                 args.drain(i..i + 2);
             }
             "--set" => {
@@ -109,26 +138,28 @@ fn main() {
             }
         };
         let t0 = Instant::now();
-        let mut session = Session::new(
-            &inst,
-            SolverOptions {
-                seed,
-                time_limit_ms: f64::INFINITY,
-                max_steps: None,
-            },
-        )
-        .expect("session");
-        loop {
-            let p = session.step_units(1);
-            if p.phase != Phase::Construct || p.done {
-                break;
+        let cached = cache
+            .as_ref()
+            .map(|d| d.join(format!("{}.seed{seed}.constructed.json", inst.uid)));
+        let from_cache = cached
+            .as_ref()
+            .and_then(|p| std::fs::read_to_string(p).ok())
+            .and_then(|t| nonobtuse_model::parse_solution(&t).ok());
+        let sol = match from_cache {
+            Some(s) => s,
+            None => {
+                let Some(s) = construct(&inst, seed) else {
+                    println!("{:<44} no solution", inst.uid);
+                    continue;
+                };
+                if let Some(p) = &cached {
+                    let _ = std::fs::create_dir_all(p.parent().unwrap_or(Path::new(".")));
+                    let _ = std::fs::write(p, nonobtuse_model::solution_to_json(&s));
+                }
+                s
             }
-        }
-        let construct_ms = t0.elapsed().as_secs_f64() * 1000.0;
-        let Some(sol) = session.best_solution() else {
-            println!("{:<44} no solution", inst.uid);
-            continue;
         };
+        let construct_ms = t0.elapsed().as_secs_f64() * 1000.0;
         let mut cdt = match cdt_from_solution(&inst, &sol) {
             Ok(c) => c,
             Err(e) => {
@@ -147,10 +178,17 @@ fn main() {
         let constructed = cdt.steiner_count();
         let mut imp = Improver::new(seed);
         let t1 = Instant::now();
+        // Wall time per move kind (ms).
+        let mut kind_ms = [0.0f64; 5];
         while t1.elapsed().as_secs_f64() < time_s {
-            if let MoveOutcome::Idle = imp.step(&mut cdt) {
-                break;
-            }
+            let ts = Instant::now();
+            let kind = match imp.step(&mut cdt) {
+                MoveOutcome::Idle => break,
+                MoveOutcome::Improved { kind, .. }
+                | MoveOutcome::Plateau { kind }
+                | MoveOutcome::Failed { kind } => kind,
+            };
+            kind_ms[kind.index()] += ts.elapsed().as_secs_f64() * 1000.0;
         }
         let polished = polish(&mut cdt);
         let improved = cdt.steiner_count();
@@ -173,11 +211,12 @@ fn main() {
             .map(|k| {
                 let i = k.index();
                 format!(
-                    "{}:{}/{}(+{})",
+                    "{}:{}/{}(+{})@{:.1}s",
                     k.name(),
                     st.tried[i],
                     st.improved[i],
-                    st.plateau[i]
+                    st.plateau[i],
+                    kind_ms[i] / 1000.0
                 )
             })
             .collect();

@@ -53,6 +53,9 @@ const MAX_REPAIR_TRIALS: usize = 40;
 const REPAIR_TARGETS: usize = 6;
 /// Obtuse triangles whose local candidates join a hole's single-point candidates.
 const HOLE_LOCAL_TARGETS: usize = 3;
+/// First choices tried when two insertions are left (each followed by a full single-point
+/// search for the last one).
+const BRANCHES_LAST: usize = 4;
 /// Triple tasks per sweep, as a multiple of the Steiner count.
 const TRIPLES_PER_POINT: usize = 2;
 
@@ -405,11 +408,16 @@ impl Improver {
 
     /// After removals since `cp`: tries to reach zero obtuse triangles with at most `budget`
     /// insertions, first as single points for the hole (exact polygon centres, points on its
-    /// constrained edges), then greedily. Returns whether it reached zero; the caller rolls
-    /// back otherwise.
+    /// constrained edges, local candidates of a few obtuse triangles), then, with two or more
+    /// insertions, as a small search: the cheapest first insertions, each followed by the
+    /// rest of the repair ([`Improver::repair_tail`]). Returns whether it reached zero; the
+    /// caller rolls back otherwise.
     fn repair(&mut self, cdt: &mut Cdt, cp: &nonobtuse_cdt::Checkpoint, budget: usize) -> bool {
+        if cdt.obtuse_count() == 0 {
+            return true;
+        }
         if budget == 0 {
-            return cdt.obtuse_count() == 0;
+            return false;
         }
         let hole: Vec<TriId> = cdt
             .created_since(cp)
@@ -422,6 +430,9 @@ impl Improver {
             // destroy them all.
             return false;
         }
+        // With one insertion left, the point must lie in every obtuse circumdisk: candidates
+        // outside are dropped in floating point before they are built exactly.
+        let need: &[Disk] = if budget == 1 { &disks } else { &[] };
         let hint = hole.first().copied();
         let mut scored: Vec<(f64, u64, usize)> = Vec::new();
         let mut seen: Vec<Point> = Vec::new();
@@ -429,11 +440,11 @@ impl Improver {
         // triangles (only generated when stage 0 did not succeed).
         for stage in 0..2 {
             let cands = if stage == 0 {
-                tidy(hole_candidates(cdt, &hole))
+                tidy(hole_candidates(cdt, &hole, need))
             } else {
                 let mut c = Vec::new();
                 for t in cdt.obtuse_triangles().into_iter().take(HOLE_LOCAL_TARGETS) {
-                    c.extend(local_candidates(cdt, t));
+                    c.extend(local_candidates(cdt, t, need));
                 }
                 tidy(c)
             };
@@ -461,32 +472,72 @@ impl Improver {
         if budget == 1 {
             return false;
         }
-        // Greedy: best first insertion (random among ties), then more greedy insertions.
+        // The cheapest first insertions (random order among ties), each followed by the rest.
         scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        let Some(&(best_cost, _, _)) = scored.first() else {
-            return false;
-        };
-        let ties = scored
-            .iter()
-            .take_while(|s| s.0 <= best_cost + 1e-9)
-            .count();
-        let first = scored[self.rand_below(ties)].2;
-        if !insert_hint(cdt, seen[first].clone(), hint) {
-            return false;
-        }
-        let mut used = 1;
-        while cdt.obtuse_count() > 0 && used < budget {
-            if !self.greedy_insert(cdt) {
-                return false;
+        let order = self.tie_shuffled(&scored.iter().map(|s| s.0).collect::<Vec<_>>());
+        let branches = if budget == 2 { BRANCHES_LAST } else { 1 };
+        for &i in order.iter().take(branches) {
+            let inner = cdt.checkpoint();
+            if insert_hint(cdt, seen[scored[i].2].clone(), hint)
+                && self.repair_tail(cdt, cp, budget - 1)
+            {
+                cdt.commit(inner);
+                return true;
             }
-            used += 1;
+            cdt.rollback(inner);
         }
-        cdt.obtuse_count() == 0
+        false
     }
 
-    /// Inserts the candidate with the lowest cost among the local candidates of a few obtuse
-    /// triangles. Returns false when nothing could be inserted.
-    fn greedy_insert(&mut self, cdt: &mut Cdt) -> bool {
+    /// The rest of a repair with `budget` insertions left: greedy insertions while more than
+    /// two are left, then the cheapest [`BRANCHES_LAST`] choices for the second-to-last one,
+    /// each followed by an exhaustive single-point search for the last one.
+    fn repair_tail(
+        &mut self,
+        cdt: &mut Cdt,
+        cp: &nonobtuse_cdt::Checkpoint,
+        budget: usize,
+    ) -> bool {
+        if cdt.obtuse_count() == 0 {
+            return true;
+        }
+        match budget {
+            0 => false,
+            1 => self.repair(cdt, cp, 1),
+            2 => {
+                let cands = self.greedy_scored(cdt);
+                for (p, t) in cands.into_iter().take(BRANCHES_LAST) {
+                    let inner = cdt.checkpoint();
+                    if insert_hint(cdt, p, Some(t)) && self.repair(cdt, cp, 1) {
+                        cdt.commit(inner);
+                        return true;
+                    }
+                    cdt.rollback(inner);
+                }
+                false
+            }
+            _ => self.greedy_insert(cdt) && self.repair_tail(cdt, cp, budget - 1),
+        }
+    }
+
+    /// Indices `0..costs.len()` (costs sorted ascending) with runs of equal cost shuffled.
+    fn tie_shuffled(&mut self, costs: &[f64]) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..costs.len()).collect();
+        let mut i = 0;
+        while i < order.len() {
+            let mut j = i + 1;
+            while j < order.len() && costs[j] <= costs[i] + 1e-9 {
+                j += 1;
+            }
+            self.shuffle(&mut order[i..j]);
+            i = j;
+        }
+        order
+    }
+
+    /// Local candidates of a few obtuse triangles (non-superseded first), tried and ordered
+    /// by cost (random among ties), with the triangle each was generated for.
+    fn greedy_scored(&mut self, cdt: &mut Cdt) -> Vec<(Point, TriId)> {
         let mut obt = cdt.obtuse_triangles();
         let ns: Vec<TriId> = obt
             .iter()
@@ -500,32 +551,37 @@ impl Improver {
         obt.truncate(REPAIR_TARGETS);
         let mut cands: Vec<(Point, TriId)> = Vec::new();
         for &t in &obt {
-            for p in local_candidates(cdt, t) {
+            for p in local_candidates(cdt, t, &[]) {
                 cands.push((p, t));
             }
         }
         cands.sort_by(|a, b| a.0.bit_size().cmp(&b.0.bit_size()).then(a.0.cmp(&b.0)));
         cands.dedup_by(|a, b| a.0 == b.0);
+        cands.truncate(MAX_REPAIR_TRIALS);
         let mut scored: Vec<(f64, usize)> = Vec::new();
-        for (i, (p, t)) in cands.iter().enumerate().take(MAX_REPAIR_TRIALS) {
+        for (i, (p, t)) in cands.iter().enumerate() {
             let inner = cdt.checkpoint();
             if insert_hint(cdt, p.clone(), Some(*t)) {
                 scored.push((cost(cdt), i));
             }
             cdt.rollback(inner);
         }
-        let Some(best) = scored.iter().map(|s| s.0).min_by(|a, b| a.total_cmp(b)) else {
-            return false;
-        };
-        // Random among the cheapest (candidates are ordered by bit size).
-        let ties: Vec<usize> = scored
-            .iter()
-            .filter(|s| s.0 <= best + 1e-9)
-            .map(|s| s.1)
-            .collect();
-        let i = ties[self.rand_below(ties.len())];
-        let (p, t) = cands[i].clone();
-        insert_hint(cdt, p, Some(t))
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let order = self.tie_shuffled(&scored.iter().map(|s| s.0).collect::<Vec<_>>());
+        let mut slots: Vec<Option<(Point, TriId)>> = cands.into_iter().map(Some).collect();
+        order
+            .into_iter()
+            .filter_map(|i| slots[scored[i].1].take())
+            .collect()
+    }
+
+    /// Inserts the candidate with the lowest cost among the local candidates of a few obtuse
+    /// triangles. Returns false when nothing could be inserted.
+    fn greedy_insert(&mut self, cdt: &mut Cdt) -> bool {
+        match self.greedy_scored(cdt).into_iter().next() {
+            Some((p, t)) => insert_hint(cdt, p, Some(t)),
+            None => false,
+        }
     }
 
     /// Gwamegi's cluster destroy-and-repair.
@@ -606,7 +662,8 @@ impl Improver {
             .into_iter()
             .filter(|&t| cdt.in_region(t))
             .collect();
-        let mut cands = hole_candidates(cdt, &hole);
+        let disks = obtuse_disks(cdt);
+        let mut cands = hole_candidates(cdt, &hole, &disks);
         // Keep coordinates small: no candidate more complicated than the old point (or 64
         // bits).
         let cap = old.bit_size().max(64);
@@ -630,28 +687,78 @@ impl Improver {
 }
 
 /// Circumdisks (f64 centre and squared radius) of the obtuse region triangles.
-fn obtuse_disks(cdt: &Cdt) -> Vec<((f64, f64), f64)> {
-    cdt.obtuse_iter()
-        .filter_map(|t| {
-            let [a, b, c] = cdt.triangle_points(t).map(|p| p.to_f64());
-            let (bx, by) = (b.0 - a.0, b.1 - a.1);
-            let (cx, cy) = (c.0 - a.0, c.1 - a.1);
-            let d = 2.0 * (bx * cy - by * cx);
-            if d == 0.0 || !d.is_finite() {
-                return None;
-            }
-            let b2 = bx * bx + by * by;
-            let c2 = cx * cx + cy * cy;
-            let ux = (cy * b2 - by * c2) / d;
-            let uy = (bx * c2 - cx * b2) / d;
-            Some(((a.0 + ux, a.1 + uy), ux * ux + uy * uy))
-        })
-        .collect()
+fn obtuse_disks(cdt: &Cdt) -> Vec<Disk> {
+    cdt.obtuse_iter().filter_map(|t| tri_disk(cdt, t)).collect()
+}
+
+/// A disk as (f64 centre, squared radius).
+type Disk = ((f64, f64), f64);
+
+/// The circumdisk of triangle `t` in floating point.
+fn tri_disk(cdt: &Cdt, t: TriId) -> Option<Disk> {
+    let [a, b, c] = cdt.triangle_points(t).map(|p| p.to_f64());
+    let (bx, by) = (b.0 - a.0, b.1 - a.1);
+    let (cx, cy) = (c.0 - a.0, c.1 - a.1);
+    let d = 2.0 * (bx * cy - by * cx);
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    let b2 = bx * bx + by * by;
+    let c2 = cx * cx + cy * cy;
+    let ux = (cy * b2 - by * c2) / d;
+    let uy = (bx * c2 - cx * b2) / d;
+    Some(((a.0 + ux, a.1 + uy), ux * ux + uy * uy))
+}
+
+/// `(x, y)` lies in every disk (closed, with the slack of [`in_all_disks`]).
+fn in_all_f(x: (f64, f64), disks: &[Disk]) -> bool {
+    disks
+        .iter()
+        .all(|&(c, r2)| (x.0 - c.0).powi(2) + (x.1 - c.1).powi(2) <= r2 * (1.0 + 1e-6))
+}
+
+/// Some point of the segment ab lies in every disk (floating point, with slack).
+fn segment_meets_all(a: (f64, f64), b: (f64, f64), disks: &[Disk]) -> bool {
+    let d = (b.0 - a.0, b.1 - a.1);
+    let d2 = d.0 * d.0 + d.1 * d.1;
+    if d2 <= 0.0 {
+        return in_all_f(a, disks);
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for &(c, r2) in disks {
+        // |a + t d - c|^2 <= r2: t^2 d2 + 2 t (a-c)·d + |a-c|^2 - r2 <= 0.
+        let w = (a.0 - c.0, a.1 - c.1);
+        let bq = w.0 * d.0 + w.1 * d.1;
+        let cq = w.0 * w.0 + w.1 * w.1 - r2 * (1.0 + 1e-6);
+        let disc = bq * bq - d2 * cq;
+        if disc < 0.0 {
+            return false;
+        }
+        let s = disc.sqrt();
+        let slack = 1e-9;
+        lo = lo.max((-bq - s) / d2 - slack);
+        hi = hi.min((-bq + s) / d2 + slack);
+        if lo > hi {
+            return false;
+        }
+    }
+    true
+}
+
+/// The float foot of `q` on the line ab.
+fn foot_f(q: (f64, f64), a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    let e = (b.0 - a.0, b.1 - a.1);
+    let l2 = e.0 * e.0 + e.1 * e.1;
+    if l2 <= 0.0 {
+        return a;
+    }
+    let t = ((q.0 - a.0) * e.0 + (q.1 - a.1) * e.1) / l2;
+    (a.0 + t * e.0, a.1 + t * e.1)
 }
 
 /// Every two disks overlap (with a small relative slack): a necessary condition for one
 /// point to lie in all of them.
-fn disks_meet(disks: &[((f64, f64), f64)]) -> bool {
+fn disks_meet(disks: &[Disk]) -> bool {
     for (i, &(c1, r1)) in disks.iter().enumerate() {
         for &(c2, r2) in &disks[i + 1..] {
             let d = ((c1.0 - c2.0).powi(2) + (c1.1 - c2.1).powi(2)).sqrt();
@@ -665,11 +772,8 @@ fn disks_meet(disks: &[((f64, f64), f64)]) -> bool {
 }
 
 /// `p` lies in every disk (closed, with a small relative slack).
-fn in_all_disks(p: &Point, disks: &[((f64, f64), f64)]) -> bool {
-    let (x, y) = p.to_f64();
-    disks
-        .iter()
-        .all(|&(c, r2)| (x - c.0).powi(2) + (y - c.1).powi(2) <= r2 * (1.0 + 1e-6))
+fn in_all_disks(p: &Point, disks: &[Disk]) -> bool {
+    in_all_f(p.to_f64(), disks)
 }
 
 /// Live Steiner vertices of the region triangles created since `cp`, ascending.
@@ -827,7 +931,9 @@ fn boundary_cycle(cdt: &Cdt, comp: &[TriId]) -> Option<Vec<VertexId>> {
 /// Single-point candidates for a hole (a set of region triangles): exact polygon centres of
 /// each part cut by constraints, and simple points / feet on the constrained edges of the
 /// parts (seen by the adjacent parts).
-fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
+///
+/// Only points in every disk of `need` can help (floating-point prefilter; empty: no filter).
+fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<Point> {
     let mut out: Vec<Point> = Vec::new();
     if hole.is_empty() {
         return out;
@@ -842,7 +948,7 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
             continue;
         }
         let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
-        let cands = center_candidates(&poly, 24);
+        let cands = center_candidates(&poly, 24, need);
         let best = cands.first().map(|c| c.0).unwrap_or(0);
         for (v, x) in cands {
             if v == 0 || (v == best && v <= 1) {
@@ -881,7 +987,9 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
                 chain.push((cdt.point(p).clone(), cdt.point(q).clone()));
             }
         }
-        if chain.is_empty() {
+        if chain.is_empty()
+            || !segment_meets_all(cdt.point(a).to_f64(), cdt.point(b).to_f64(), need)
+        {
             continue;
         }
         out.extend(segment_candidates(cdt.point(a), cdt.point(b), &chain));
@@ -892,36 +1000,49 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId]) -> Vec<Point> {
 /// Candidates for fixing one obtuse triangle `t`: the altitude foot of the obtuse vertex,
 /// points on the long edge when it is constrained, polygon centres of `t` with its
 /// neighbours, feet on other constrained edges, the circumcentre and the midpoint.
-fn local_candidates(cdt: &Cdt, t: TriId) -> Vec<Point> {
+///
+/// A point outside `t`'s circumdisk leaves `t` as it is, and only points in every disk of
+/// `need` can help the caller: others are dropped in floating point before they are built
+/// exactly (the exact construction dominates the cost of a failed move).
+fn local_candidates(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
     let mut out = Vec::new();
     let Some(k) = cdt.obtuse_corner(t) else {
         return out;
     };
+    let own = tri_disk(cdt, t);
+    let mut disks: Vec<Disk> = need.to_vec();
+    disks.extend(own);
+    let ok = |x: (f64, f64)| in_all_f(x, &disks);
     let tri = cdt.triangle(t);
     let ku = k as usize;
     let q = cdt.point(tri[ku]);
     let a = cdt.point(tri[(ku + 1) % 3]);
     let b = cdt.point(tri[(ku + 2) % 3]);
-    if let Some(f) = foot_inside(q, a, b) {
+    let (qf, af, bf) = (q.to_f64(), a.to_f64(), b.to_f64());
+    if ok(foot_f(qf, af, bf))
+        && let Some(f) = foot_inside(q, a, b)
+    {
         out.push(f);
     }
     let across = cdt.neighbor(t, k).filter(|&n| cdt.in_region(n));
     if cdt.is_constrained(t, k) {
-        let mut chain = vec![(b.clone(), q.clone()), (q.clone(), a.clone())];
-        if let Some(n) = across
-            && let Some(j) = (0..3u8).find(|&j| cdt.neighbor(n, j) == Some(t))
-        {
-            let nt = cdt.triangle(n);
-            let ju = j as usize;
-            let (r, u, w) = (
-                cdt.point(nt[ju]),
-                cdt.point(nt[(ju + 1) % 3]),
-                cdt.point(nt[(ju + 2) % 3]),
-            );
-            chain.push((w.clone(), r.clone()));
-            chain.push((r.clone(), u.clone()));
+        if segment_meets_all(af, bf, &disks) {
+            let mut chain = vec![(b.clone(), q.clone()), (q.clone(), a.clone())];
+            if let Some(n) = across
+                && let Some(j) = (0..3u8).find(|&j| cdt.neighbor(n, j) == Some(t))
+            {
+                let nt = cdt.triangle(n);
+                let ju = j as usize;
+                let (r, u, w) = (
+                    cdt.point(nt[ju]),
+                    cdt.point(nt[(ju + 1) % 3]),
+                    cdt.point(nt[(ju + 2) % 3]),
+                );
+                chain.push((w.clone(), r.clone()));
+                chain.push((r.clone(), u.clone()));
+            }
+            out.extend(segment_candidates(a, b, &chain));
         }
-        out.extend(segment_candidates(a, b, &chain));
     } else if let Some(n) = across {
         let mut quad = vec![t, n];
         quad.sort_unstable();
@@ -941,7 +1062,7 @@ fn local_candidates(cdt: &Cdt, t: TriId) -> Vec<Point> {
         for set in [&quad, &hex] {
             if let Some(cyc) = boundary_cycle(cdt, set) {
                 let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
-                let cands = center_candidates(&poly, 6);
+                let cands = center_candidates(&poly, 6, &disks);
                 let clean = cands.first().is_some_and(|c| c.0 == 0);
                 for (v, x) in cands {
                     if v <= 1 {
@@ -958,28 +1079,34 @@ fn local_candidates(cdt: &Cdt, t: TriId) -> Vec<Point> {
     for e in 0..3u8 {
         if e != k && cdt.is_constrained(t, e) {
             let eu = e as usize;
-            if let Some(f) = foot_inside(
+            let (p0, p1, p2) = (
                 cdt.point(tri[eu]),
                 cdt.point(tri[(eu + 1) % 3]),
                 cdt.point(tri[(eu + 2) % 3]),
-            ) {
+            );
+            if ok(foot_f(p0.to_f64(), p1.to_f64(), p2.to_f64()))
+                && let Some(f) = foot_inside(p0, p1, p2)
+            {
                 out.push(f);
             }
         }
     }
-    if let Some(c) = circumcenter(q, a, b) {
+    if let Some((cf, r2)) = own
+        && ok(cf)
+        && let Some(c) = circumcenter(q, a, b)
+    {
         if c.bit_size() <= 64 {
             out.push(c);
-        } else {
-            let (x, y) = c.to_f64();
-            let r = Point::distance2_f64(&c, q).sqrt();
-            if let Some(s) = fast_snap(x, y, r / 64.0) {
-                out.push(s);
-            }
+        } else if let Some(s) = fast_snap(cf.0, cf.1, r2.sqrt() / 64.0) {
+            out.push(s);
         }
     }
-    out.push(Point::midpoint(a, b));
-    out.push(inner_point(q, a, b));
+    if ok(((af.0 + bf.0) / 2.0, (af.1 + bf.1) / 2.0)) {
+        out.push(Point::midpoint(a, b));
+    }
+    if ok(((qf.0 + af.0 + bf.0) / 3.0, (qf.1 + af.1 + bf.1) / 3.0)) {
+        out.push(inner_point(q, a, b));
+    }
     out
 }
 
@@ -1145,7 +1272,9 @@ fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
 /// arrangement of slab sides and diametral circles, screened in floating point; the best
 /// `keep` are built exactly, each with its exact violation count, plus simple points snapped
 /// near them and into the middle of the best group. Sorted by (violations, bit size).
-fn center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
+///
+/// Arrangement vertices outside a disk of `need` are dropped before anything is built.
+fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> Vec<(usize, Point)> {
     let m = poly.len();
     let mut out: Vec<(usize, Point)> = Vec::new();
     if m < 3 {
@@ -1159,7 +1288,7 @@ fn center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
     let mut scored: Vec<(usize, usize)> = recipes
         .iter()
         .enumerate()
-        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite())
+        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite() && in_all_f(*x, need))
         .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k))
         .collect();
     scored.sort_unstable();
@@ -1460,7 +1589,7 @@ mod tests {
         assert_eq!(cyc.len(), 4);
         let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
         assert!(nonobtuse_exact::polygon_area2(&poly).is_positive());
-        let c = hole_candidates(&cdt, &tris);
+        let c = hole_candidates(&cdt, &tris, &[]);
         assert!(c.contains(&Point::from_i64(2, 2)));
     }
 
@@ -1501,7 +1630,7 @@ mod tests {
             Point::from_i64(2, 2),
             Point::from_i64(0, 2),
         ];
-        let c = center_candidates(&sq, 6);
+        let c = center_candidates(&sq, 6, &[]);
         assert_eq!(c[0], (0, Point::from_i64(1, 1)));
         for (v, x) in &c {
             assert_eq!(*v, fan_violations(x, &sq));
