@@ -23,10 +23,12 @@
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
+pub mod crossover;
 mod engine;
 pub mod geom;
 pub mod improve;
 mod ortho;
+pub mod portfolio;
 
 use nonobtuse_model::{Instance, Solution};
 use serde::Serialize;
@@ -97,6 +99,19 @@ pub struct Progress {
     pub done: bool,
 }
 
+/// One point of a session's anytime curve: recorded whenever the best non-obtuse Steiner
+/// count improves (see [`Session::history`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HistoryPoint {
+    /// Time spent in [`Session::step`] calls when the improvement was found (0 when only
+    /// [`Session::step_units`] drives the session).
+    pub elapsed_ms: f64,
+    /// Steps done when the improvement was found.
+    pub steps: u64,
+    /// The new best Steiner count.
+    pub best_steiner: usize,
+}
+
 /// The current triangulation in a drawing-friendly form.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Snapshot {
@@ -161,6 +176,7 @@ pub struct Session {
     elapsed_ms: f64,
     first_feasible_ms: Option<f64>,
     stopped: bool,
+    history: Vec<HistoryPoint>,
 }
 
 impl Session {
@@ -206,11 +222,38 @@ impl Session {
             elapsed_ms: 0.0,
             first_feasible_ms: None,
             stopped: false,
+            history: Vec::new(),
         };
         if s.engine.obtuse() == 0 {
             s.first_feasible_ms = Some(0.0);
         }
+        s.record_history();
         s
+    }
+
+    /// Appends a history point if the best non-obtuse count improved.
+    fn record_history(&mut self) {
+        if let Some(best) = self.engine.best_feasible_steiner()
+            && self.history.last().is_none_or(|h| best < h.best_steiner)
+        {
+            self.history.push(HistoryPoint {
+                elapsed_ms: self.elapsed_ms,
+                steps: self.engine.steps(),
+                best_steiner: best,
+            });
+        }
+    }
+
+    /// The anytime curve: one point each time the best non-obtuse Steiner count improved
+    /// (the first point is the first non-obtuse state, at step 0 for a non-obtuse warm
+    /// start), in order. Steps are deterministic; times are the caller's clock.
+    pub fn history(&self) -> &[HistoryPoint] {
+        &self.history
+    }
+
+    /// The options the session was started with.
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
     }
 
     fn budget_left(&self) -> bool {
@@ -227,6 +270,7 @@ impl Session {
         if self.first_feasible_ms.is_none() && self.engine.obtuse() == 0 {
             self.first_feasible_ms = Some(self.elapsed_ms);
         }
+        self.record_history();
     }
 
     /// Does up to `n` deterministic steps of work.
@@ -252,6 +296,7 @@ impl Session {
             if self.first_feasible_ms.is_none() && self.engine.obtuse() == 0 {
                 self.first_feasible_ms = Some(self.elapsed_ms);
             }
+            self.record_history();
             if clock.now_ms() - start >= slice_ms {
                 break;
             }

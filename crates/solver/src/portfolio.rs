@@ -1,0 +1,612 @@
+//! Parallel seeded searches on one instance that exchange their best solutions.
+//!
+//! A [`Portfolio`] holds `jobs` [`Worker`]s with seeds `seed, seed+1, …, seed+jobs-1`. Work
+//! goes in *rounds*: every worker runs on its own (natively, one thread each; in the
+//! browser, one web worker each), then the coordinator looks at what each worker reports and
+//! sends each a [`Message`]:
+//! - the worker holding the best non-obtuse solution `B` (fewest Steiner points, ties to the
+//!   lowest index) gets [`Message::Merge`] with the other workers' best solutions: it tries a
+//!   disk [`crossover`](crate::crossover) of `B` with each of them (and one pure removal); an
+//!   accepted result becomes its new start (warm start), otherwise it simply continues;
+//! - every worker with a worse (or no) non-obtuse solution, and every worker whose search
+//!   has finished, gets [`Message::Adopt`] with `B` and restarts from it (a warm start with a
+//!   fresh seed derived from its own);
+//! - all others continue.
+//!
+//! Exchange passes [`Solution`] values only (no shared state), so the same scheme works
+//! across web workers with serialized solutions: a worker needs only [`Worker::report`],
+//! [`Worker::receive`] and its run methods, and the coordinator only [`plan_exchange`].
+//!
+//! **Determinism.** With a step budget ([`PortfolioOptions::max_steps`]) rounds end at fixed
+//! step counts (every [`PortfolioOptions::exchange_steps`] steps of each worker), messages
+//! are planned in worker order, and crossovers use each worker's seeded RNG, so the seed,
+//! `jobs` and the budget reproduce the result exactly, however the threads are scheduled.
+//! With only a wall-clock budget, rounds end every [`PortfolioOptions::exchange_ms`]
+//! milliseconds; how far each worker got by then depends on the machine's load, so the
+//! result is not reproducible (the meta still records seeds, jobs and budget).
+
+use nonobtuse_model::{Instance, Solution};
+use rand_core::SeedableRng;
+use rand_pcg::Pcg64;
+
+use crate::crossover::{CrossoverOptions, crossover};
+use crate::{Clock, HistoryPoint, SOLVER_VERSION, Session, SolverError, SolverOptions};
+
+/// Options of a [`Portfolio`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortfolioOptions {
+    /// Seed of worker 0; worker `i` uses `seed + i`.
+    pub seed: u64,
+    /// Number of workers (at least 1).
+    pub jobs: usize,
+    /// Wall-clock budget in milliseconds (used by [`Portfolio::run`] when there is no step
+    /// budget, and as an upper bound otherwise).
+    pub time_limit_ms: f64,
+    /// Deterministic budget: steps per worker (crossover repairs included).
+    pub max_steps: Option<u64>,
+    /// Steps per worker between exchanges (with a step budget).
+    pub exchange_steps: u64,
+    /// Milliseconds between exchanges (without a step budget).
+    pub exchange_ms: f64,
+    /// Try disk crossovers at exchanges (otherwise exchange is by warm start only).
+    pub crossover: bool,
+}
+
+impl Default for PortfolioOptions {
+    fn default() -> Self {
+        PortfolioOptions {
+            seed: 0,
+            jobs: 2,
+            time_limit_ms: 10_000.0,
+            max_steps: None,
+            exchange_steps: 500,
+            exchange_ms: 1_000.0,
+            crossover: true,
+        }
+    }
+}
+
+/// What the coordinator tells a worker after a round.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Message {
+    /// Keep going.
+    Continue,
+    /// Restart from this (better) solution.
+    Adopt(Solution),
+    /// You hold the best solution: try crossovers with these other solutions.
+    Merge(Vec<Solution>),
+}
+
+/// What a worker tells the coordinator after a round.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkerReport {
+    /// Steiner count of the worker's best non-obtuse solution.
+    pub best_steiner: Option<usize>,
+    /// The worker's best solution (non-obtuse if `best_steiner` is set).
+    pub best: Option<Solution>,
+    /// The worker's search has nothing left to do (it can still be restarted).
+    pub finished: bool,
+}
+
+/// Plans the messages after a round from the workers' reports (in worker order). Pure and
+/// deterministic: the coordinator of a browser portfolio can call it with deserialized
+/// reports.
+pub fn plan_exchange(reports: &[WorkerReport]) -> Vec<Message> {
+    let best = reports
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| r.best_steiner.map(|c| (c, i)))
+        .min();
+    let Some((count, holder)) = best else {
+        return vec![Message::Continue; reports.len()];
+    };
+    let b = reports[holder]
+        .best
+        .clone()
+        .expect("a report with a count has a solution");
+    reports
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            if i == holder {
+                if r.finished {
+                    return Message::Adopt(b.clone());
+                }
+                let pool: Vec<Solution> = reports
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, o)| k != holder && o.best_steiner.is_some())
+                    .filter_map(|(_, o)| o.best.clone())
+                    .filter(|s| s.steiner != b.steiner)
+                    .collect();
+                Message::Merge(pool)
+            } else if r.finished || r.best_steiner.is_none_or(|c| c > count) {
+                Message::Adopt(b.clone())
+            } else {
+                Message::Continue
+            }
+        })
+        .collect()
+}
+
+/// SplitMix64 finaliser: the seed of a worker's `k`-th restart.
+fn mix(seed: u64, k: u64) -> u64 {
+    let mut z = seed ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+fn session_options(seed: u64) -> SolverOptions {
+    SolverOptions {
+        seed,
+        time_limit_ms: f64::INFINITY,
+        max_steps: None,
+    }
+}
+
+/// One seeded search of a portfolio.
+pub struct Worker {
+    instance: Instance,
+    seed: u64,
+    session: Session,
+    /// Steps of earlier sessions and of crossover repairs (plus one per restart).
+    steps_before: u64,
+    restarts: u64,
+    crossovers: u64,
+    rng: Pcg64,
+    /// Best-count improvements in portfolio terms (elapsed from the portfolio's start,
+    /// this worker's total steps).
+    history: Vec<HistoryPoint>,
+    /// Session history entries already translated into `history`.
+    seen: usize,
+    pending: Message,
+    /// The worker's best non-obtuse solution (kept across restarts).
+    best: Option<Solution>,
+}
+
+impl Worker {
+    /// A worker with `seed`, from scratch or from a start solution (warm start).
+    pub fn new(
+        instance: &Instance,
+        seed: u64,
+        start: Option<&Solution>,
+    ) -> Result<Worker, SolverError> {
+        let session = match start {
+            Some(s) => Session::from_solution(instance, s, session_options(seed))?,
+            None => Session::new(instance, session_options(seed))?,
+        };
+        let mut w = Worker {
+            instance: instance.clone(),
+            seed,
+            session,
+            steps_before: 0,
+            restarts: 0,
+            crossovers: 0,
+            rng: Pcg64::seed_from_u64(mix(seed, u64::MAX)),
+            history: Vec::new(),
+            seen: 0,
+            pending: Message::Continue,
+            best: None,
+        };
+        w.absorb(0.0, 0.0);
+        Ok(w)
+    }
+
+    /// Steps done by this worker (all sessions and crossover repairs).
+    pub fn steps(&self) -> u64 {
+        self.steps_before + self.session.progress().steps
+    }
+
+    /// The worker's seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Restarts (warm starts from exchanged solutions) so far.
+    pub fn restarts(&self) -> u64 {
+        self.restarts
+    }
+
+    /// Accepted crossovers so far.
+    pub fn crossovers(&self) -> u64 {
+        self.crossovers
+    }
+
+    /// The worker's anytime curve (elapsed ms from the portfolio's start, its total steps).
+    pub fn history(&self) -> &[HistoryPoint] {
+        &self.history
+    }
+
+    fn best_steiner(&self) -> Option<usize> {
+        self.best.as_ref().map(|s| s.steiner.len())
+    }
+
+    /// Takes new session history entries into the worker's history and best. `now_ms` is
+    /// the portfolio time at the end of the last call, `offset_ms` what to add to the
+    /// session's own elapsed time (`None`-like 0 when the session is driven by steps).
+    fn absorb(&mut self, now_ms: f64, offset_ms: f64) {
+        let h = self.session.history();
+        if h.len() > self.seen {
+            let new: Vec<HistoryPoint> = h[self.seen..].to_vec();
+            self.seen = h.len();
+            for p in new {
+                let elapsed = if offset_ms.is_nan() {
+                    now_ms
+                } else {
+                    (offset_ms + p.elapsed_ms).min(now_ms)
+                };
+                if self.best_steiner().is_none_or(|b| p.best_steiner < b) {
+                    self.history.push(HistoryPoint {
+                        elapsed_ms: elapsed,
+                        steps: self.steps_before + p.steps,
+                        best_steiner: p.best_steiner,
+                    });
+                }
+            }
+            if let Some(c) = self.session.progress().best_steiner
+                && self.best_steiner().is_none_or(|b| c < b)
+            {
+                self.best = self.session.best_solution();
+            }
+        }
+    }
+
+    /// The current session has nothing left to do.
+    pub fn finished(&self) -> bool {
+        self.session.progress().done
+    }
+
+    /// Runs until this worker has done `target` steps in total or its session is done.
+    /// `clock` and `origin_ms` only timestamp the history.
+    pub fn run_steps(&mut self, target: u64, clock: &dyn Clock, origin_ms: f64) {
+        self.handle_pending(clock, origin_ms);
+        while self.steps() < target && !self.finished() {
+            let n = (target - self.steps()).min(16);
+            self.session.step_units(n);
+            self.absorb(clock.now_ms() - origin_ms, f64::NAN);
+        }
+        self.idle_to(target);
+    }
+
+    /// A finished worker idles for the rest of the round: its step count catches up with
+    /// the round's target, so that step-budgeted runs end after a fixed number of rounds.
+    fn idle_to(&mut self, target: u64) {
+        if self.finished() && self.steps() < target {
+            self.steps_before += target - self.steps();
+        }
+    }
+
+    /// Runs until `clock` reaches `deadline_ms`, `max_steps` steps in total, or the session
+    /// is done.
+    pub fn run_until(
+        &mut self,
+        clock: &dyn Clock,
+        origin_ms: f64,
+        deadline_ms: f64,
+        max_steps: Option<u64>,
+    ) {
+        self.handle_pending(clock, origin_ms);
+        loop {
+            let now = clock.now_ms();
+            if now >= deadline_ms || self.finished() || max_steps.is_some_and(|m| self.steps() >= m)
+            {
+                break;
+            }
+            let before = self.session.progress().elapsed_ms;
+            let offset = now - origin_ms - before;
+            if let Some(m) = max_steps {
+                // Step-capped: small deterministic chunks, checking the clock in between.
+                self.session.step_units((m - self.steps()).min(16));
+            } else {
+                self.session.step(clock, (deadline_ms - now).min(200.0));
+            }
+            let offset = if max_steps.is_some() {
+                f64::NAN
+            } else {
+                offset
+            };
+            self.absorb(clock.now_ms() - origin_ms, offset);
+        }
+        if let Some(m) = max_steps {
+            self.idle_to(m);
+        }
+    }
+
+    /// What this worker tells the coordinator.
+    pub fn report(&self) -> WorkerReport {
+        WorkerReport {
+            best_steiner: self.best_steiner(),
+            best: self.best.clone().or_else(|| self.session.best_solution()),
+            finished: self.finished(),
+        }
+    }
+
+    /// Queues a message from the coordinator; it is acted on at the start of the next run
+    /// call (so crossovers run on the worker's own thread).
+    pub fn receive(&mut self, message: Message) {
+        self.pending = message;
+    }
+
+    fn restart_from(&mut self, start: &Solution) {
+        self.restarts += 1;
+        let seed = mix(self.seed, self.restarts);
+        if let Ok(s) = Session::from_solution(&self.instance, start, session_options(seed)) {
+            self.steps_before = self.steps() + 1;
+            self.session = s;
+            self.seen = 0;
+        }
+    }
+
+    fn handle_pending(&mut self, clock: &dyn Clock, origin_ms: f64) {
+        match std::mem::replace(&mut self.pending, Message::Continue) {
+            Message::Continue => {}
+            Message::Adopt(b) => {
+                self.restart_from(&b);
+                self.absorb(clock.now_ms() - origin_ms, f64::NAN);
+            }
+            Message::Merge(pool) => {
+                let Some(b) = self.best.clone() else {
+                    return;
+                };
+                let options = CrossoverOptions::default();
+                let mut found: Option<Solution> = None;
+                let mut spent = 0;
+                let partners: Vec<Option<&Solution>> =
+                    pool.iter().map(Some).chain(std::iter::once(None)).collect();
+                for j in partners {
+                    let out = crossover(&self.instance, &b, j, &mut self.rng, &options);
+                    spent += out.steps;
+                    if let Some(s) = out.accepted {
+                        found = Some(s);
+                        break;
+                    }
+                }
+                self.steps_before += spent;
+                if let Some(s) = found {
+                    self.crossovers += 1;
+                    self.restart_from(&s);
+                    self.absorb(clock.now_ms() - origin_ms, f64::NAN);
+                }
+            }
+        }
+    }
+}
+
+/// Seeded workers on one instance plus the exchange between them.
+pub struct Portfolio {
+    workers: Vec<Worker>,
+    options: PortfolioOptions,
+    rounds: u64,
+    warm_start: Option<usize>,
+}
+
+impl Portfolio {
+    /// Starts `options.jobs` workers (from scratch, or all from `start`).
+    pub fn new(
+        instance: &Instance,
+        options: PortfolioOptions,
+        start: Option<&Solution>,
+    ) -> Result<Portfolio, SolverError> {
+        let jobs = options.jobs.max(1);
+        let workers = (0..jobs as u64)
+            .map(|i| Worker::new(instance, options.seed.wrapping_add(i), start))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Portfolio {
+            workers,
+            options,
+            rounds: 0,
+            warm_start: start.map(|s| s.steiner.len()),
+        })
+    }
+
+    /// The workers (for drivers that run them elsewhere).
+    pub fn workers_mut(&mut self) -> &mut [Worker] {
+        &mut self.workers
+    }
+
+    /// The workers.
+    pub fn workers(&self) -> &[Worker] {
+        &self.workers
+    }
+
+    /// Exchanges best solutions between the workers (see the module docs).
+    pub fn exchange(&mut self) {
+        let reports: Vec<WorkerReport> = self.workers.iter().map(Worker::report).collect();
+        for (w, m) in self.workers.iter_mut().zip(plan_exchange(&reports)) {
+            if self.options.crossover || !matches!(m, Message::Merge(_)) {
+                w.receive(m);
+            }
+        }
+        self.rounds += 1;
+    }
+
+    /// Runs the whole budget natively, one thread per worker per round, and returns the
+    /// best solution. `clock` gives the wall time (it must be shareable between threads).
+    pub fn run(&mut self, clock: &(dyn Clock + Sync)) -> Option<Solution> {
+        let origin = clock.now_ms();
+        let opts = self.options.clone();
+        let deadline = origin + opts.time_limit_ms;
+        let mut idle_rounds = 0;
+        loop {
+            let now = clock.now_ms();
+            match opts.max_steps {
+                Some(max) => {
+                    let target = ((self.rounds + 1) * opts.exchange_steps.max(1)).min(max);
+                    self.for_each_parallel(|w| {
+                        w.run_until(clock, origin, deadline, Some(target));
+                    });
+                    let all_done = self.workers.iter().all(|w| w.steps() >= max);
+                    if all_done || clock.now_ms() >= deadline {
+                        break;
+                    }
+                }
+                None => {
+                    let round_end = (now + opts.exchange_ms.max(1.0)).min(deadline);
+                    self.for_each_parallel(|w| {
+                        w.run_until(clock, origin, round_end, None);
+                    });
+                    if clock.now_ms() >= deadline {
+                        break;
+                    }
+                    // Every search finished again right after its restart: nothing to gain.
+                    if self.workers.iter().all(Worker::finished) {
+                        idle_rounds += 1;
+                        if idle_rounds >= 3 {
+                            break;
+                        }
+                    } else {
+                        idle_rounds = 0;
+                    }
+                }
+            }
+            self.exchange();
+        }
+        self.best_solution()
+    }
+
+    /// Runs with a step budget on the current thread (deterministic; for tests and
+    /// single-threaded hosts). Returns the best solution.
+    pub fn run_steps(&mut self, clock: &dyn Clock) -> Option<Solution> {
+        let origin = clock.now_ms();
+        let max = self
+            .options
+            .max_steps
+            .unwrap_or(self.options.exchange_steps);
+        loop {
+            let target = ((self.rounds + 1) * self.options.exchange_steps.max(1)).min(max);
+            for w in &mut self.workers {
+                w.run_steps(target, clock, origin);
+            }
+            if self.workers.iter().all(|w| w.steps() >= max) {
+                break;
+            }
+            self.exchange();
+        }
+        self.best_solution()
+    }
+
+    fn for_each_parallel(&mut self, f: impl Fn(&mut Worker) + Sync) {
+        if self.workers.len() == 1 {
+            f(&mut self.workers[0]);
+            return;
+        }
+        let f = &f;
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = self
+                .workers
+                .iter_mut()
+                .map(|w| {
+                    std::thread::Builder::new()
+                        .stack_size(64 << 20)
+                        .spawn_scoped(scope, move || f(w))
+                })
+                .collect();
+            for h in handles {
+                match h {
+                    Ok(h) => {
+                        if let Err(e) = h.join() {
+                            std::panic::resume_unwind(e);
+                        }
+                    }
+                    Err(e) => panic!("cannot start a worker thread: {e}"),
+                }
+            }
+        });
+    }
+
+    /// Exchange rounds done.
+    pub fn rounds(&self) -> u64 {
+        self.rounds
+    }
+
+    /// Steps done by all workers together.
+    pub fn total_steps(&self) -> u64 {
+        self.workers.iter().map(Worker::steps).sum()
+    }
+
+    /// The best-count curve over all workers: (elapsed ms since the run started, steps of
+    /// the worker that found it, best count), one point per improvement of the overall best.
+    pub fn history(&self) -> Vec<HistoryPoint> {
+        let mut all: Vec<HistoryPoint> = self
+            .workers
+            .iter()
+            .flat_map(|w| w.history().iter().copied())
+            .collect();
+        all.sort_by(|a, b| {
+            a.elapsed_ms
+                .total_cmp(&b.elapsed_ms)
+                .then(a.steps.cmp(&b.steps))
+                .then(a.best_steiner.cmp(&b.best_steiner))
+        });
+        let mut out: Vec<HistoryPoint> = Vec::new();
+        for p in all {
+            if out.last().is_none_or(|l| p.best_steiner < l.best_steiner) {
+                out.push(p);
+            }
+        }
+        out
+    }
+
+    /// The best solution of all workers (the non-obtuse one with the fewest Steiner points,
+    /// ties to the lowest worker index; or the least obtuse if none is non-obtuse), with meta:
+    /// solver, seed, seeds, jobs, budget, steps, rounds, restarts, crossovers.
+    pub fn best_solution(&self) -> Option<Solution> {
+        let reports: Vec<WorkerReport> = self.workers.iter().map(Worker::report).collect();
+        let pick = reports
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| r.best_steiner.map(|c| (c, i)))
+            .min()
+            .map(|(_, i)| i);
+        let (index, mut sol) = match pick {
+            Some(i) => (i, reports[i].best.clone()?),
+            None => {
+                // No worker is non-obtuse yet: the session best of worker 0 (least obtuse).
+                (0, reports.first()?.best.clone()?)
+            }
+        };
+        use serde_json::Value;
+        let o = &self.options;
+        let m = &mut sol.meta;
+        m.clear();
+        m.insert("solver".into(), Value::from(SOLVER_VERSION));
+        m.insert("seed".into(), Value::from(o.seed));
+        m.insert(
+            "seeds".into(),
+            Value::from(
+                self.workers
+                    .iter()
+                    .map(|w| Value::from(w.seed()))
+                    .collect::<Vec<_>>(),
+            ),
+        );
+        m.insert("jobs".into(), Value::from(self.workers.len()));
+        m.insert("time_limit_ms".into(), Value::from(o.time_limit_ms));
+        m.insert(
+            "max_steps".into(),
+            o.max_steps.map(Value::from).unwrap_or(Value::Null),
+        );
+        if o.max_steps.is_some() {
+            m.insert("exchange_steps".into(), Value::from(o.exchange_steps));
+        } else {
+            m.insert("exchange_ms".into(), Value::from(o.exchange_ms));
+        }
+        m.insert("crossover".into(), Value::from(o.crossover));
+        m.insert("steps".into(), Value::from(self.total_steps()));
+        m.insert("rounds".into(), Value::from(self.rounds));
+        m.insert("found_by_worker".into(), Value::from(index));
+        m.insert(
+            "restarts".into(),
+            Value::from(self.workers.iter().map(Worker::restarts).sum::<u64>()),
+        );
+        m.insert(
+            "crossovers".into(),
+            Value::from(self.workers.iter().map(Worker::crossovers).sum::<u64>()),
+        );
+        if let Some(k) = self.warm_start {
+            m.insert("warm_start_steiner".into(), Value::from(k));
+        }
+        Some(sol)
+    }
+}
