@@ -9,14 +9,21 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nonobtuse_model::Instance;
 
+use nonobtuse_solver::HistoryPoint;
+
 use crate::input::load_instances;
-use crate::solve_cmd::solve_one;
+use crate::solve_cmd::{SolveConfig, solve_one};
 
 /// Arguments of `nonobtuse bench`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  \
     nonobtuse bench ../shared/instances/challenge --time 5 --jobs 2\n  \
-    nonobtuse bench --set bench/quick-set.txt\n\n\
+    nonobtuse bench --set bench/quick-set.txt\n  \
+    nonobtuse bench --set bench/quick-set.txt --time 10 --seeds 2 --curve curve.csv\n\n\
+    --jobs runs that many instances at once (one thread each); --seeds N gives each instance\n\
+    N threads (a portfolio of seeds seed..seed+N-1 exchanging best solutions every --exchange\n\
+    seconds), so jobs x seeds threads run at once. Compare runs with the same number of\n\
+    threads per core.\n\n\
     Columns: type (family prefix of the uid, for grouping only), n, Steiner points, best known,\n\
     ratio ours/best, time to the first non-obtuse state, total time, verification status,\n\
     CG:SHOP score (0.5 + 0.5 best/ours if non-obtuse, 0.5 * 0.97^obtuse otherwise).")]
@@ -44,6 +51,20 @@ pub struct Args {
     /// Seed of the solver's random number generator.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Seeded searches per instance (a portfolio, one thread each, exchanging solutions).
+    #[arg(long, default_value_t = 1)]
+    seeds: usize,
+    /// Seconds between exchanges with --seeds > 1.
+    #[arg(long, default_value_t = 1.0)]
+    exchange: f64,
+    /// Portfolio exchange by warm start only (no crossover).
+    #[arg(long)]
+    no_crossover: bool,
+    /// Write the anytime curve (every improvement of the best count) as CSV
+    /// `instance_uid,elapsed_ms,steps,best_steiner`, and print the summed best counts at
+    /// fixed fractions of the time budget.
+    #[arg(long, value_name = "FILE")]
+    curve: Option<PathBuf>,
 }
 
 /// The repository root as built (`crates/cli/../..`), used to find the shared data by
@@ -138,6 +159,7 @@ struct Row {
     total_ms: f64,
     status: String,
     ok: bool,
+    history: Vec<HistoryPoint>,
 }
 
 impl Row {
@@ -157,7 +179,7 @@ impl Row {
     }
 }
 
-fn solve_row(inst: &Instance, best: Option<usize>, time: f64, seed: u64) -> Row {
+fn solve_row(inst: &Instance, best: Option<usize>, config: &SolveConfig) -> Row {
     let mut row = Row {
         family: family(&inst.uid),
         uid: inst.uid.clone(),
@@ -169,14 +191,16 @@ fn solve_row(inst: &Instance, best: Option<usize>, time: f64, seed: u64) -> Row 
         total_ms: 0.0,
         status: String::new(),
         ok: false,
+        history: Vec::new(),
     };
-    match solve_one(inst, time, seed) {
+    match solve_one(inst, config, None) {
         Err(e) => row.status = format!("FAIL {e}"),
         Ok(s) => {
             row.steiner = Some(s.report.steiner_points);
             row.obtuse = Some(s.report.obtuse_triangles);
-            row.first_ms = s.progress.first_feasible_ms;
-            row.total_ms = s.progress.elapsed_ms;
+            row.first_ms = s.first_feasible_ms;
+            row.total_ms = s.elapsed_ms;
+            row.history = s.history;
             row.ok = s.report.valid;
             row.status = if !s.report.valid {
                 "FAIL".into()
@@ -234,6 +258,43 @@ fn print_total(label: &str, rows: &[&Row]) {
     );
 }
 
+/// Best count of `row` at `ms` from its curve (`None` before the first non-obtuse state).
+fn best_at(row: &Row, ms: f64) -> Option<usize> {
+    row.history
+        .iter()
+        .take_while(|h| h.elapsed_ms <= ms)
+        .last()
+        .map(|h| h.best_steiner)
+}
+
+fn write_curve(path: &Path, rows: &[Row], time_s: f64) -> Result<(), String> {
+    let mut csv = String::from("instance_uid,elapsed_ms,steps,best_steiner\n");
+    for r in rows {
+        for h in &r.history {
+            csv.push_str(&format!(
+                "{},{:.1},{},{}\n",
+                r.uid, h.elapsed_ms, h.steps, h.best_steiner
+            ));
+        }
+    }
+    std::fs::write(path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    println!();
+    println!("anytime (sum of best Steiner counts over the instances non-obtuse by then):");
+    for f in [0.05, 0.1, 0.25, 0.5, 0.75, 1.0] {
+        let ms = f * time_s * 1000.0;
+        let at: Vec<usize> = rows.iter().filter_map(|r| best_at(r, ms)).collect();
+        println!(
+            "  t={:>7.2}s  non-obtuse {:>4}/{}  steiner sum {:>7}",
+            ms / 1000.0,
+            at.len(),
+            rows.len(),
+            at.iter().sum::<usize>()
+        );
+    }
+    println!("curve written to {}", path.display());
+    Ok(())
+}
+
 pub fn run(args: Args) -> Result<ExitCode, String> {
     if !(args.time > 0.0 && args.time.is_finite()) {
         return Err(format!(
@@ -241,6 +302,24 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             args.time
         ));
     }
+    if args.seeds == 0 || args.seeds > 256 {
+        return Err(format!(
+            "--seeds must be between 1 and 256, got {}",
+            args.seeds
+        ));
+    }
+    if !(args.exchange > 0.0 && args.exchange.is_finite()) {
+        return Err(format!(
+            "--exchange must be a positive number of seconds, got {}",
+            args.exchange
+        ));
+    }
+    let config = SolveConfig {
+        jobs: args.seeds,
+        exchange_s: args.exchange,
+        crossover: !args.no_crossover,
+        ..SolveConfig::timed(args.time, args.seed)
+    };
     let mut paths = args.inputs.clone();
     if let Some(set) = &args.set {
         let dir = args
@@ -287,7 +366,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
                     let Some(inst) = instances.get(i) else {
                         break;
                     };
-                    let row = solve_row(inst, best.get(&inst.uid).copied(), args.time, args.seed);
+                    let row = solve_row(inst, best.get(&inst.uid).copied(), &config);
                     eprintln!(
                         "[{}/{}] {} {} steiner={}",
                         i + 1,
@@ -353,6 +432,9 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         print_total(f, &group);
     }
     print_total("all", &rows.iter().collect::<Vec<_>>());
+    if let Some(path) = &args.curve {
+        write_curve(path, &rows, args.time)?;
+    }
     Ok(if failed {
         ExitCode::FAILURE
     } else {
@@ -387,6 +469,7 @@ mod tests {
             total_ms: 0.0,
             status: String::new(),
             ok: true,
+            history: Vec::new(),
         };
         assert!((r.score().unwrap() - 0.75).abs() < 1e-12);
         r.best = None;
