@@ -23,6 +23,7 @@
 //   --speeds LIST     app speed-menu indices for part 2, comma separated; default 3,4
 //                     (3 = "fast (16 ms slices)", the app's default; 4 = "max (60 ms slices)")
 //   --no-trace        part 2 without a Chromium trace (no main-thread CPU time / breakdown columns)
+//   --dist DIR        serve this build instead of dist/ (e.g. a copy of an older build, to compare)
 // Env: CHROMIUM_PATH (default /usr/bin/chromium).
 //
 // Part 1 measures the time to the first non-obtuse triangulation as the solver reports it
@@ -48,7 +49,7 @@ const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 
 function usage(msg) {
   if (msg) console.error(`bench:wasm: ${msg}`);
-  console.error('usage: npm run bench:wasm -- [--set FILE] [--dir DIR] [--reps R] [--time S] [--seed N] [--slice MS]\n' +
+  console.error('usage: npm run bench:wasm -- [--set FILE] [--dir DIR] [--reps R] [--time S] [--seed N] [--slice MS] [--dist DIR]\n' +
     '  [--cli PATH] [--no-build] [--no-compare] [--no-responsive] [--resp FILE|UID] [--resp-time S] [--speeds 3,4] [FILE ...]');
   process.exit(2);
 }
@@ -57,7 +58,7 @@ function parseArgs(argv) {
   const o = {
     set: undefined, dir: join(ROOT, '../shared/instances/challenge'), reps: 3, time: 3, seed: 0, slice: 250,
     cli: undefined, build: true, compare: true, responsive: true, resp: undefined, respTime: 5, speeds: [3, 4], trace: true,
-    files: [],
+    dist: join(ROOT, 'dist'), files: [],
   };
   const num = (name, v, { int = false, min = 0 } = {}) => {
     const x = Number(v);
@@ -81,6 +82,7 @@ function parseArgs(argv) {
       case '--no-compare': o.compare = false; break;
       case '--no-responsive': o.responsive = false; break;
       case '--no-trace': o.trace = false; break;
+      case '--dist': o.dist = resolve(next() ?? usage('--dist needs a folder')); break;
       case '--resp': o.resp = next() ?? usage('--resp needs a file or uid'); break;
       case '--resp-time': o.respTime = num('--resp-time', next(), { min: 0.1 }); break;
       case '--speeds': {
@@ -427,12 +429,13 @@ async function main() {
     run('cargo', ['build', '--release', '--quiet', '-p', 'nonobtuse-cli']);
   }
   if (o.compare && !existsSync(o.cli)) usage(`native CLI not found at ${o.cli} (build it, or pass --cli PATH)`);
-  if (!existsSync(join(ROOT, 'dist/bench.html'))) usage('dist/bench.html is missing: run without --no-build (or npx vite build)');
+  if (!existsSync(join(o.dist, 'bench.html'))) usage(`${o.dist}/bench.html is missing: run without --no-build (or npx vite build)`);
 
   const cpus = os.cpus();
   console.log('# nonobtuse bench:wasm — wasm (Chromium worker) vs native CLI, and main-thread long tasks');
   console.log(`# ${new Date().toISOString()}  ${os.hostname()}  ${cpus.length} core(s) ${cpus[0]?.model ?? ''}`);
   console.log(`# load average at start ${os.loadavg().map((x) => x.toFixed(2)).join(' ')}; machine is SHARED (2 cores, other jobs running): figures are noisy`);
+  console.log(`# build served: ${o.dist}`);
   console.log(`# node ${process.version}; chromium ${process.env.CHROMIUM_PATH ?? '/usr/bin/chromium'}; ${instances.length} instance(s)`);
   console.log('');
 
@@ -441,6 +444,7 @@ async function main() {
     configFile: join(ROOT, 'vite.config.ts'),
     root: join(ROOT, 'web'),
     logLevel: 'warn',
+    build: { outDir: o.dist },
     preview: { port, strictPort: true, host: '127.0.0.1' },
   });
   const baseUrl = `http://127.0.0.1:${port}/`;

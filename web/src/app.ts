@@ -283,7 +283,7 @@ export class App {
     for (let i = 0; i < 18; i++) {
       const bar = el('div', i >= 9 ? 'hbar over' : 'hbar');
       bar.title = `${i * 10}–${i * 10 + 10}°`;
-      bar.style.height = '0%';
+      bar.style.transform = 'scaleY(0)';
       h.append(bar);
       this.histBars.push(bar);
     }
@@ -307,8 +307,10 @@ export class App {
     const max = hist ? Math.max(1, ...hist.bins) : 1;
     this.histBars.forEach((bar, i) => {
       const n = hist?.bins[i] ?? 0;
-      const height = `${((100 * n) / max).toFixed(1)}%`;
-      if (bar.style.height !== height) bar.style.height = height;
+      // scaleY, not height: a transform needs no layout, only compositing.
+      const scale = `scaleY(${(n / max).toFixed(3)})`;
+      if (bar.style.transform !== scale) bar.style.transform = scale;
+      bar.dataset['count'] = String(n);
       bar.title = `${i * 10}–${i * 10 + 10}°: ${n} corner${n === 1 ? '' : 's'}`;
       bar.classList.toggle('nonzero', n > 0);
     });
