@@ -33,8 +33,7 @@ use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
 use crate::geom::{
-    self, MAX_CANDIDATE_BITS, Recipe, circumcenter, fan_violations, foot_inside,
-    segment_candidates, strictly_inside,
+    self, MAX_CANDIDATE_BITS, Recipe, circumcenter, fan_violations, foot_inside, strictly_inside,
 };
 
 /// Largest cluster removed by one destroy-and-repair move.
@@ -745,6 +744,148 @@ fn segment_meets_all(a: (f64, f64), b: (f64, f64), disks: &[Disk]) -> bool {
     true
 }
 
+/// Points strictly inside the segment ab for a fan over `chain` (polygon edges seen from the
+/// segment, with the segment on their left), like `geom::segment_candidates` but with the
+/// float work first: the feasible parameter intervals (slab sides and diametral disks of
+/// the chain edges, and every disk of `need`) give one simple rational each, and the exact
+/// foot of a chain vertex on ab is only built when its float position violates at most one
+/// fan condition and lies in every disk of `need`.
+fn seg_candidates(a: &Point, b: &Point, chain: &[(Point, Point)], need: &[Disk]) -> Vec<Point> {
+    let (af, bf) = (a.to_f64(), b.to_f64());
+    let d = fsub(bf, af);
+    let d2 = fdot(d, d);
+    let mut out: Vec<Point> = Vec::new();
+    if d2 <= 0.0 || !segment_meets_all(af, bf, need) {
+        return out;
+    }
+    let cf: Vec<((f64, f64), (f64, f64))> = chain
+        .iter()
+        .map(|(p, q)| (p.to_f64(), q.to_f64()))
+        .collect();
+    // Feasible parameters as sorted disjoint closed intervals within [0, 1].
+    let mut feas: Vec<(f64, f64)> = vec![(0.0, 1.0)];
+    fn clip(feas: &mut Vec<(f64, f64)>, lo: f64, hi: f64) {
+        feas.retain_mut(|iv| {
+            iv.0 = iv.0.max(lo);
+            iv.1 = iv.1.min(hi);
+            iv.0 <= iv.1
+        });
+    }
+    fn cut(feas: &mut Vec<(f64, f64)>, lo: f64, hi: f64) {
+        let mut next = Vec::new();
+        for &(l, h) in feas.iter() {
+            if h <= lo || l >= hi {
+                next.push((l, h));
+                continue;
+            }
+            if l <= lo {
+                next.push((l, lo));
+            }
+            if h >= hi {
+                next.push((hi, h));
+            }
+        }
+        *feas = next;
+    }
+    for &(c, r2) in need {
+        let w = fsub(af, c);
+        let bq = fdot(w, d);
+        let cq = fdot(w, w) - r2 * (1.0 + 1e-6);
+        let disc = bq * bq - d2 * cq;
+        if disc < 0.0 {
+            return out;
+        }
+        let sq = disc.sqrt();
+        clip(&mut feas, (-bq - sq) / d2, (-bq + sq) / d2);
+    }
+    for &(pf, qf) in &cf {
+        let e = fsub(qf, pf);
+        for (base, dir) in [(pf, e), (qf, (-e.0, -e.1))] {
+            let c0 = fdot(fsub(af, base), dir);
+            let c1 = fdot(d, dir);
+            if c1.abs() < 1e-300 {
+                if c0 < 0.0 {
+                    feas.clear();
+                }
+            } else if c1 > 0.0 {
+                clip(&mut feas, -c0 / c1, f64::INFINITY);
+            } else {
+                clip(&mut feas, f64::NEG_INFINITY, -c0 / c1);
+            }
+        }
+        let u = fsub(pf, af);
+        let v = fsub(qf, af);
+        let bq = -fdot(d, (u.0 + v.0, u.1 + v.1));
+        let cq = fdot(u, v);
+        let disc = bq * bq - 4.0 * d2 * cq;
+        if disc > 0.0 {
+            let sq = disc.sqrt();
+            cut(&mut feas, (-bq - sq) / (2.0 * d2), (-bq + sq) / (2.0 * d2));
+        }
+    }
+    for &(lo, hi) in &feas {
+        let w = hi - lo;
+        if w > 1e-9 {
+            let m = w * 0.05;
+            if let Some((p, q)) = simplest_f64(lo + m, hi - m, 0)
+                && q != 0
+                && let t = BigRational::new(p.into(), q.into())
+                && t.is_positive()
+                && t < BigRational::one()
+            {
+                out.push(Point::lerp(a, b, &t));
+            }
+        }
+    }
+    // Exact feet (right angles where an interval degenerates to a point).
+    let pts: Vec<(f64, f64)> = cf
+        .iter()
+        .map(|e| e.0)
+        .chain(cf.iter().map(|e| e.1))
+        .collect();
+    let chain_pts: Vec<&Point> = chain
+        .iter()
+        .map(|e| &e.0)
+        .chain(chain.iter().map(|e| &e.1))
+        .collect();
+    let mut done: Vec<usize> = Vec::new();
+    for (i, &vf) in pts.iter().enumerate() {
+        let t = fdot(fsub(vf, af), d) / d2;
+        if !(t > 0.0 && t < 1.0) {
+            continue;
+        }
+        let x = (af.0 + t * d.0, af.1 + t * d.1);
+        if !in_all_f(x, need) {
+            continue;
+        }
+        let bad = cf
+            .iter()
+            .filter(|&&(p, q)| !fan_edge_ok_f(x, p, q, 1e-9))
+            .count();
+        if bad > 1 || done.iter().any(|&j| chain_pts[j] == chain_pts[i]) {
+            continue;
+        }
+        done.push(i);
+        if let Some(f) = foot_inside(chain_pts[i], a, b) {
+            out.push(f);
+        }
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// The fan conditions of [`geom::fan_edge_ok`] in floating point with a relative slack.
+fn fan_edge_ok_f(x: (f64, f64), p: (f64, f64), q: (f64, f64), tol: f64) -> bool {
+    let e = fsub(q, p);
+    let t = tol * fdot(e, e);
+    let cross = e.0 * (x.1 - p.1) - e.1 * (x.0 - p.0);
+    cross > t
+        && fdot(fsub(x, p), e) >= -t
+        && fdot(fsub(x, q), (-e.0, -e.1)) >= -t
+        && fdot(fsub(p, x), fsub(q, x)) >= -t
+}
+
 /// The float foot of `q` on the line ab.
 fn foot_f(q: (f64, f64), a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     let e = (b.0 - a.0, b.1 - a.1);
@@ -987,12 +1128,10 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<Point> {
                 chain.push((cdt.point(p).clone(), cdt.point(q).clone()));
             }
         }
-        if chain.is_empty()
-            || !segment_meets_all(cdt.point(a).to_f64(), cdt.point(b).to_f64(), need)
-        {
+        if chain.is_empty() {
             continue;
         }
-        out.extend(segment_candidates(cdt.point(a), cdt.point(b), &chain));
+        out.extend(seg_candidates(cdt.point(a), cdt.point(b), &chain, need));
     }
     out
 }
@@ -1026,7 +1165,7 @@ fn local_candidates(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
     }
     let across = cdt.neighbor(t, k).filter(|&n| cdt.in_region(n));
     if cdt.is_constrained(t, k) {
-        if segment_meets_all(af, bf, &disks) {
+        {
             let mut chain = vec![(b.clone(), q.clone()), (q.clone(), a.clone())];
             if let Some(n) = across
                 && let Some(j) = (0..3u8).find(|&j| cdt.neighbor(n, j) == Some(t))
@@ -1041,7 +1180,7 @@ fn local_candidates(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
                 chain.push((w.clone(), r.clone()));
                 chain.push((r.clone(), u.clone()));
             }
-            out.extend(segment_candidates(a, b, &chain));
+            out.extend(seg_candidates(a, b, &chain, &disks));
         }
     } else if let Some(n) = across {
         let mut quad = vec![t, n];
