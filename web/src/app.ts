@@ -116,6 +116,7 @@ export class App {
       this.pointer = undefined;
       this.scheduleHover();
     };
+    this.renderer.onError = (message) => this.log('error', undefined, message);
     this.renderer.onDrawn = (frames) => {
       $('canvas').dataset['frames'] = String(frames);
     };

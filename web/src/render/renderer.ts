@@ -164,6 +164,8 @@ export class Renderer {
   onDrawn: ((frames: number) => void) | undefined;
   /** called after any camera change (pan, zoom, fit, resize) */
   onView: (() => void) | undefined;
+  /** drawing problems (render worker errors) */
+  onError: ((message: string) => void) | undefined;
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     this.measure();
@@ -179,7 +181,11 @@ export class Renderer {
         worker.onmessage = (ev: MessageEvent<RenderReply>) => {
           const r = ev.data;
           if (r.type === 'drawn') this.onDrawn?.(r.frames);
-          else console.warn(`render worker: ${r.message}`);
+          else this.onError?.(`drawing failed: ${r.message}`);
+        };
+        worker.onerror = (ev) => {
+          // The canvas now belongs to the dead worker; say so rather than show a frozen picture.
+          this.onError?.(`the render worker failed (${ev.message || 'unknown error'}); reload the page, or add ?render=main`);
         };
         backend = wb;
       } catch (err) {
