@@ -288,6 +288,27 @@ describe('nonobtuse web app', () => {
     assert.ok(rows.some((r) => /SVG/.test(r)));
     await page.keyboard.press('Escape');
     await page.waitForSelector('#help-overlay', { state: 'hidden' });
+    // + zooms about the centre by 1.25, an arrow key pans, f fits again: the exported view follows.
+    const boundaryWidth = async () => {
+      const [d] = await Promise.all([page.waitForEvent('download'), page.keyboard.press('e')]);
+      const f = join(scratch, 'zoom.svg');
+      await d.saveAs(f);
+      const pts = /<polygon class="boundary" points="([^"]*)"/.exec(readFileSync(f, 'utf8'))[1]
+        .split(' ')
+        .map((p) => p.split(',').map(Number));
+      const xs = pts.map((p) => p[0]);
+      return { width: Math.max(...xs) - Math.min(...xs), left: Math.min(...xs) };
+    };
+    const w0 = await boundaryWidth();
+    await page.keyboard.press('+');
+    const w1 = await boundaryWidth();
+    assert.ok(Math.abs(w1.width / w0.width - 1.25) < 0.01, `zoomed in by 1.25 (${w0.width} -> ${w1.width})`);
+    await page.keyboard.press('ArrowLeft');
+    const w2 = await boundaryWidth();
+    assert.ok(Math.abs(w2.left - w1.left - 80) < 0.5, `panned by 80 px (${w1.left} -> ${w2.left})`);
+    await page.keyboard.press('f');
+    const w3 = await boundaryWidth();
+    assert.ok(Math.abs(w3.width - w0.width) < 0.5, `fit restores the view (${w3.width} vs ${w0.width})`);
   });
 
   test('a broken solution lists its errors, marks them and zooms on click', async () => {
