@@ -25,6 +25,12 @@ const LOOKAHEAD_CHILDREN: usize = 12;
 const MAX_RESETS: u32 = 4;
 /// Extra improving moves applied in one construction step (for other targets).
 const BATCH: usize = 6;
+/// Steiner points removed by one kick.
+const MAX_KICK: usize = 8;
+/// Triangles with a smaller angle than this (degrees) count as needles in the move cost.
+const SLIVER_DEG: f64 = 12.0;
+/// Cost per needle triangle a move creates.
+const SLIVER_WEIGHT: f64 = 0.7;
 /// Cost per bit of a candidate's coordinates (a tie-breaker that keeps numbers small).
 const BIT_WEIGHT: f64 = 0.004;
 
@@ -49,7 +55,6 @@ pub struct Engine {
     best: Option<Best>,
     changed: Vec<u32>,
     finished: bool,
-    lookahead: bool,
     /// The initial CDT, for restarts.
     initial: Cdt,
     /// Construction attempts started so far (each restart varies the strategy).
@@ -130,7 +135,6 @@ impl Engine {
             best: None,
             changed: Vec::new(),
             finished: false,
-            lookahead: false,
             initial: cdt_initial,
             attempt: 0,
             attempt_min: (usize::MAX, 0),
@@ -518,9 +522,35 @@ impl Engine {
         let before = self.cdt.steiner_count();
         let cp = self.cdt.checkpoint();
         let ok = self.cdt.insert_from(p.clone(), hint).is_ok() && self.cdt.steiner_count() > before;
-        let c = if ok { Some(cost_of(&self.cdt)) } else { None };
+        let c = if ok {
+            Some(cost_of(&self.cdt) + self.sliver_weight() * self.slivers_since(&cp) as f64)
+        } else {
+            None
+        };
         self.cdt.rollback(cp);
         c
+    }
+
+    /// Region triangles created since `cp` with a smallest angle under [`SLIVER_DEG`]
+    /// (floats: a heuristic only). Needles are legal but hard to fix later: the winners'
+    /// "largest empty circle" preference avoids them too.
+    fn slivers_since(&self, cp: &nonobtuse_cdt::Checkpoint) -> usize {
+        let cos_limit = SLIVER_DEG.to_radians().cos();
+        self.cdt
+            .created_since(cp)
+            .into_iter()
+            .filter(|&t| self.cdt.in_region(t))
+            .filter(|&t| {
+                let [a, b, c] = self.cdt.triangle(t).map(|v| self.cdt.point(v).to_f64());
+                [(a, b, c), (b, c, a), (c, a, b)].iter().any(|&(p, q, r)| {
+                    let u = (q.0 - p.0, q.1 - p.1);
+                    let w = (r.0 - p.0, r.1 - p.1);
+                    let nu = (u.0 * u.0 + u.1 * u.1).sqrt();
+                    let nw = (w.0 * w.0 + w.1 * w.1).sqrt();
+                    nu > 0.0 && nw > 0.0 && (u.0 * w.0 + u.1 * w.1) / (nu * nw) > cos_limit
+                })
+            })
+            .count()
     }
 
     /// Best cost after inserting `p` and then one follow-up among triangles it created.
@@ -665,27 +695,119 @@ impl Engine {
                 self.cdt = best;
                 self.threat.clear();
                 self.changed.clear();
-                self.lookahead = self.attempt % 2 == 1;
                 self.attempt_min.1 = self.construct_steps;
             } else {
                 self.restart();
             }
             return;
         }
+        let since_best = self.construct_steps - self.attempt_min.1;
         if self.lepp {
             // Stalled: every other step refines at the terminal edge of an obtuse
             // triangle's longest-edge path instead of the greedy move.
-            let since = self.construct_steps - self.attempt_min.1;
-            if since > stall / 3 && self.construct_steps.is_multiple_of(2) && self.lepp_step() {
+            if since_best > stall / 3 && self.construct_steps.is_multiple_of(2) && self.lepp_step()
+            {
                 return;
             }
         }
-        let base = cost_of(&self.cdt);
+        if since_best > stall / 3 && self.construct_steps % 3 == 1 && self.kick() {
+            return;
+        }
         let targets = self.targets();
+        self.greedy_move(&targets);
+    }
+
+    /// Destroy and repair around a random obtuse triangle (a kick out of a stalled state,
+    /// like the seed's deletion step run on infeasible states): remove the Steiner points
+    /// near it, refill greedily with at most as many moves plus two, and keep the result
+    /// only if it has fewer obtuse triangles, or as many with fewer points.
+    fn kick(&mut self) -> bool {
+        let obt = self.cdt.obtuse_triangles();
+        if obt.is_empty() {
+            return false;
+        }
+        let t = obt[self.rand_below(obt.len())];
+        let tri = self.cdt.triangle(t).map(|v| self.cdt.point(v).to_f64());
+        let c = (
+            (tri[0].0 + tri[1].0 + tri[2].0) / 3.0,
+            (tri[0].1 + tri[1].1 + tri[2].1) / 3.0,
+        );
+        let long = (0..3)
+            .map(|i| {
+                let (p, q) = (tri[i], tri[(i + 1) % 3]);
+                ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max);
+        let reach = long * (1.0 + (self.rand_below(1000) as f64 / 1000.0) * 2.0);
+        let d2 = |v: VertexId, cdt: &Cdt| {
+            let (x, y) = cdt.point(v).to_f64();
+            (x - c.0).powi(2) + (y - c.1).powi(2)
+        };
+        let mut near: Vec<(f64, VertexId)> = self
+            .cdt
+            .steiner_vertices()
+            .into_iter()
+            .map(|v| (d2(v, &self.cdt), v))
+            .filter(|&(d, _)| d <= reach * reach)
+            .collect();
+        if near.is_empty() {
+            return false;
+        }
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        near.truncate(MAX_KICK);
+        let before = (self.cdt.obtuse_count(), self.cdt.steiner_count());
+        let cp = self.cdt.checkpoint();
+        let mut removed = 0;
+        for &(_, v) in &near {
+            if self.cdt.is_vertex(v) && self.cdt.remove(v).is_ok() {
+                removed += 1;
+            }
+        }
+        for _ in 0..removed + 2 {
+            let local: Vec<TriId> = {
+                let mut l: Vec<(f64, TriId)> = self
+                    .cdt
+                    .obtuse_triangles()
+                    .into_iter()
+                    .map(|t| {
+                        let v = self.cdt.triangle(t)[0];
+                        (d2(v, &self.cdt), t)
+                    })
+                    .collect();
+                l.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                l.truncate(self.max_targets());
+                l.into_iter().map(|x| x.1).collect()
+            };
+            if local.is_empty() || self.cdt.obtuse_count() == 0 {
+                break;
+            }
+            self.greedy_move(&local);
+        }
+        let after = (self.cdt.obtuse_count(), self.cdt.steiner_count());
+        if after < before {
+            self.cdt.commit(cp);
+            if self.cdt.obtuse_count() == 0 {
+                self.phase = Phase::Improve;
+            }
+            true
+        } else {
+            // `best` keeps any better state met on the way: it was a real state.
+            self.cdt.rollback(cp);
+            if self.phase == Phase::Improve {
+                self.phase = Phase::Construct;
+            }
+            false
+        }
+    }
+
+    /// The best greedy insertion for one of `targets` (with a depth-2 lookahead),
+    /// then a batch of further clearly improving moves for other targets.
+    fn greedy_move(&mut self, targets: &[TriId]) {
+        let base = cost_of(&self.cdt);
         let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId)> = Vec::new();
         let mut order = 0usize;
         let mut seen: std::collections::BTreeSet<Point> = std::collections::BTreeSet::new();
-        for &t in &targets {
+        for &t in targets {
             let Some(k) = self.cdt.obtuse_corner(t) else {
                 continue;
             };
@@ -727,7 +849,7 @@ impl Engine {
             }
         }
         // Lookahead on the best few roots.
-        let chosen = if scored.len() > 1 && self.cdt.obtuse_count() > 1 && self.lookahead {
+        let chosen = if scored.len() > 1 && self.cdt.obtuse_count() > 1 {
             let roots = scored.len().min(LOOKAHEAD_ROOTS);
             let mut best_i = 0;
             let mut best_v = f64::INFINITY;
@@ -774,6 +896,11 @@ impl Engine {
         [BIT_WEIGHT, 0.0, 5.0 * BIT_WEIGHT][(self.attempt as usize / 2) % 3]
     }
 
+    /// Cost per needle triangle created, in this attempt.
+    fn sliver_weight(&self) -> f64 {
+        [SLIVER_WEIGHT, 2.0 * SLIVER_WEIGHT, 0.5 * SLIVER_WEIGHT][self.attempt as usize % 3]
+    }
+
     /// Obtuse triangles targeted per step in this attempt.
     fn max_targets(&self) -> usize {
         [MAX_TARGETS, MAX_TARGETS / 2, MAX_TARGETS * 3 / 2][self.attempt as usize % 3]
@@ -785,7 +912,6 @@ impl Engine {
         self.cdt = self.initial.clone();
         self.threat.clear();
         self.changed.clear();
-        self.lookahead = self.attempt % 2 == 1;
         self.attempt_min = (usize::MAX, self.construct_steps);
         self.attempt_best = None;
         self.resets = 0;
@@ -956,5 +1082,53 @@ mod tests {
         assert_eq!(p.y(), &nonobtuse_exact::BigRational::from_integer(0.into()));
         let (x, _) = p.to_f64();
         assert!((x - 10.0).abs() <= 20.0 / 64.0);
+    }
+
+    fn challenge(uid: &str) -> Instance {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/instances/challenge")
+            .join(format!("{uid}.instance.json"));
+        nonobtuse_model::parse_instance(&std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn kicks_never_make_the_state_worse_and_keep_the_kernel_valid() {
+        let inst = challenge("simple-polygon-exterior_20_2a7302a0");
+        let mut e = Engine::new(&inst, 5).unwrap();
+        // A partly constructed state with obtuse triangles left.
+        for _ in 0..6 {
+            e.construct_step();
+        }
+        let mut accepted = 0;
+        for _ in 0..40 {
+            if e.cdt.obtuse_count() == 0 {
+                break;
+            }
+            let before = (e.cdt.obtuse_count(), e.cdt.steiner_count());
+            let ok = e.kick();
+            let after = (e.cdt.obtuse_count(), e.cdt.steiner_count());
+            e.cdt.check_invariants().unwrap();
+            if ok {
+                accepted += 1;
+                assert!(after < before, "{before:?} -> {after:?}");
+            } else {
+                assert_eq!(after, before);
+            }
+        }
+        assert!(accepted > 0, "no kick was ever accepted");
+    }
+
+    #[test]
+    fn needles_are_counted() {
+        // A right triangle split by a point next to its hypotenuse: the flat triangle on the
+        // hypotenuse is a needle, the other two are not.
+        let mut e = Engine::new(&inst(&[(0, 0), (100, 0), (0, 100)], &[0, 1, 2]), 0).unwrap();
+        let cp = e.cdt.checkpoint();
+        e.cdt.insert(Point::from_i64(49, 50)).unwrap();
+        assert_eq!(e.slivers_since(&cp), 1);
+        e.cdt.rollback(cp);
+        let cp = e.cdt.checkpoint();
+        e.cdt.insert(Point::from_i64(30, 30)).unwrap();
+        assert_eq!(e.slivers_since(&cp), 0);
     }
 }
