@@ -279,12 +279,27 @@ fn write_curve(path: &Path, rows: &[Row], time_s: f64) -> Result<(), String> {
     }
     std::fs::write(path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     println!();
-    println!("anytime (sum of best Steiner counts over the instances non-obtuse by then):");
+    println!(
+        "anytime: instances non-obtuse by time t, the sum of their best Steiner counts, and the \
+         score at t (0 for an instance not yet non-obtuse; instances without a best-known count \
+         left out)"
+    );
     for f in [0.05, 0.1, 0.25, 0.5, 0.75, 1.0] {
         let ms = f * time_s * 1000.0;
         let at: Vec<usize> = rows.iter().filter_map(|r| best_at(r, ms)).collect();
+        let score: f64 = rows
+            .iter()
+            .filter_map(|r| {
+                let b = r.best?;
+                Some(match best_at(r, ms) {
+                    Some(0) => 1.0,
+                    Some(k) => 0.5 + 0.5 * (b as f64 / k as f64).min(1.0),
+                    None => 0.0,
+                })
+            })
+            .sum();
         println!(
-            "  t={:>7.2}s  non-obtuse {:>4}/{}  steiner sum {:>7}",
+            "  t={:>7.2}s  non-obtuse {:>4}/{}  steiner sum {:>7}  score {score:.2}",
             ms / 1000.0,
             at.len(),
             rows.len(),

@@ -135,6 +135,20 @@ pub fn crossover(
     rng: &mut dyn RngCore,
     options: &CrossoverOptions,
 ) -> CrossoverOutcome {
+    crossover_until(instance, b, j, rng, options, &|| false)
+}
+
+/// [`crossover`] that gives up (returning what it has) as soon as `stop()` says so; it is
+/// asked between repair steps (for wall-clock budgets; a run that never stops is
+/// deterministic).
+pub fn crossover_until(
+    instance: &Instance,
+    b: &Solution,
+    j: Option<&Solution>,
+    rng: &mut dyn RngCore,
+    options: &CrossoverOptions,
+    stop: &dyn Fn() -> bool,
+) -> CrossoverOutcome {
     let mut out = CrossoverOutcome::default();
     let Ok(base) = Cdt::new(
         instance.points.clone(),
@@ -145,6 +159,9 @@ pub fn crossover(
     };
     let b_count = b.steiner.len();
     for _ in 0..options.tries {
+        if stop() {
+            break;
+        }
         let Some((inside, x, r2)) = pick_disk(&b.steiner, rng) else {
             break;
         };
@@ -186,6 +203,7 @@ pub fn crossover(
             && engine.steps() < budget
             && !engine.finished()
             && engine.steiner() <= b_count + 2
+            && !stop()
         {
             engine.step();
         }
@@ -194,7 +212,7 @@ pub fn crossover(
             continue;
         }
         let repaired = engine.steps();
-        while engine.steps() < repaired + options.improve_steps && !engine.finished() {
+        while engine.steps() < repaired + options.improve_steps && !engine.finished() && !stop() {
             engine.step();
         }
         out.steps += engine.steps();

@@ -9,6 +9,11 @@
 //! - **improve** (Phase B): removal of Steiner points (alone, or two replaced by one),
 //!   accepted only when the result is still non-obtuse with fewer points.
 //!
+//! Around a session: [`portfolio`] runs several seeded sessions that exchange their best
+//! solutions (by value, so web workers can do the same), and [`crossover`] combines two
+//! solutions by swapping the Steiner points inside a disk and repairing. [`Session::history`]
+//! is the anytime curve (best count against steps and time).
+//!
 //! Work is counted in deterministic *steps*; a seed plus a step budget reproduces a run.
 //! Time enters only through the [`Clock`] trait (no `std::time` inside, so it runs on wasm).
 //!

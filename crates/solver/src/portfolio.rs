@@ -5,13 +5,14 @@
 //! browser, one web worker each), then the coordinator looks at what each worker reports and
 //! sends each a [`Message`]:
 //! - the worker holding the best non-obtuse solution `B` (fewest Steiner points, ties to the
-//!   lowest index) gets [`Message::Merge`] with the other workers' best solutions: it tries a
-//!   disk [`crossover`](crate::crossover) of `B` with each of them (and one pure removal); an
-//!   accepted result becomes its new start (warm start), otherwise it simply continues;
+//!   lowest index) continues undisturbed;
 //! - every worker with a worse (or no) non-obtuse solution, and every worker whose search
-//!   has finished, gets [`Message::Adopt`] with `B` and restarts from it (a warm start with a
-//!   fresh seed derived from its own);
-//! - all others continue.
+//!   has finished, gets [`Message::Adopt`] with `B`. It first tries a disk
+//!   [`crossover`](crate::crossover) of `B` with its own best solution `J` (and one pure
+//!   removal from `B`); it then restarts (a warm start with a fresh seed derived from its
+//!   own) from an accepted crossover result, which has fewer points than `B`, or else from
+//!   `B` itself. Crossovers use at most half of the next round;
+//! - workers as good as `B` continue.
 //!
 //! Exchange passes [`Solution`] values only (no shared state), so the same scheme works
 //! across web workers with serialized solutions: a worker needs only [`Worker::report`],
@@ -29,7 +30,7 @@ use nonobtuse_model::{Instance, Solution};
 use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
 
-use crate::crossover::{CrossoverOptions, crossover};
+use crate::crossover::{CrossoverOptions, crossover_until};
 use crate::{Clock, HistoryPoint, SOLVER_VERSION, Session, SolverError, SolverOptions};
 
 /// Options of a [`Portfolio`].
@@ -71,10 +72,8 @@ impl Default for PortfolioOptions {
 pub enum Message {
     /// Keep going.
     Continue,
-    /// Restart from this (better) solution.
+    /// Restart from this (better) solution, after trying to cross it with your own best.
     Adopt(Solution),
-    /// You hold the best solution: try crossovers with these other solutions.
-    Merge(Vec<Solution>),
 }
 
 /// What a worker tells the coordinator after a round.
@@ -108,19 +107,7 @@ pub fn plan_exchange(reports: &[WorkerReport]) -> Vec<Message> {
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            if i == holder {
-                if r.finished {
-                    return Message::Adopt(b.clone());
-                }
-                let pool: Vec<Solution> = reports
-                    .iter()
-                    .enumerate()
-                    .filter(|&(k, o)| k != holder && o.best_steiner.is_some())
-                    .filter_map(|(_, o)| o.best.clone())
-                    .filter(|s| s.steiner != b.steiner)
-                    .collect();
-                Message::Merge(pool)
-            } else if r.finished || r.best_steiner.is_none_or(|c| c > count) {
+            if r.finished || (i != holder && r.best_steiner.is_none_or(|c| c > count)) {
                 Message::Adopt(b.clone())
             } else {
                 Message::Continue
@@ -161,6 +148,8 @@ pub struct Worker {
     /// Session history entries already translated into `history`.
     seen: usize,
     pending: Message,
+    /// Try crossovers when adopting a better solution.
+    crossover: bool,
     /// The worker's best non-obtuse solution (kept across restarts).
     best: Option<Solution>,
 }
@@ -187,10 +176,16 @@ impl Worker {
             history: Vec::new(),
             seen: 0,
             pending: Message::Continue,
+            crossover: true,
             best: None,
         };
         w.absorb(0.0, 0.0);
         Ok(w)
+    }
+
+    /// Whether to try crossovers when adopting a better solution (default: yes).
+    pub fn set_crossover(&mut self, on: bool) {
+        self.crossover = on;
     }
 
     /// Steps done by this worker (all sessions and crossover repairs).
@@ -260,7 +255,7 @@ impl Worker {
     /// Runs until this worker has done `target` steps in total or its session is done.
     /// `clock` and `origin_ms` only timestamp the history.
     pub fn run_steps(&mut self, target: u64, clock: &dyn Clock, origin_ms: f64) {
-        self.handle_pending(clock, origin_ms);
+        self.handle_pending(clock, origin_ms, f64::INFINITY);
         while self.steps() < target && !self.finished() {
             let n = (target - self.steps()).min(16);
             self.session.step_units(n);
@@ -286,7 +281,9 @@ impl Worker {
         deadline_ms: f64,
         max_steps: Option<u64>,
     ) {
-        self.handle_pending(clock, origin_ms);
+        // Crossovers may use at most half of the round.
+        let now = clock.now_ms();
+        self.handle_pending(clock, origin_ms, now + (deadline_ms - now) / 2.0);
         loop {
             let now = clock.now_ms();
             if now >= deadline_ms || self.finished() || max_steps.is_some_and(|m| self.steps() >= m)
@@ -338,36 +335,37 @@ impl Worker {
         }
     }
 
-    fn handle_pending(&mut self, clock: &dyn Clock, origin_ms: f64) {
+    /// Acts on the last message. Crossovers stop when `clock` reaches `stop_ms`.
+    fn handle_pending(&mut self, clock: &dyn Clock, origin_ms: f64, stop_ms: f64) {
         match std::mem::replace(&mut self.pending, Message::Continue) {
             Message::Continue => {}
             Message::Adopt(b) => {
-                self.restart_from(&b);
-                self.absorb(clock.now_ms() - origin_ms, f64::NAN);
-            }
-            Message::Merge(pool) => {
-                let Some(b) = self.best.clone() else {
-                    return;
-                };
-                let options = CrossoverOptions::default();
-                let mut found: Option<Solution> = None;
-                let mut spent = 0;
-                let partners: Vec<Option<&Solution>> =
-                    pool.iter().map(Some).chain(std::iter::once(None)).collect();
-                for j in partners {
-                    let out = crossover(&self.instance, &b, j, &mut self.rng, &options);
-                    spent += out.steps;
-                    if let Some(s) = out.accepted {
-                        found = Some(s);
-                        break;
+                let mut start = b;
+                if self.crossover {
+                    let options = CrossoverOptions::default();
+                    let own = self.best.clone().filter(|j| j.steiner != start.steiner);
+                    let mut spent = 0;
+                    for j in [own.as_ref(), None] {
+                        let stop = || clock.now_ms() >= stop_ms;
+                        let out = crossover_until(
+                            &self.instance,
+                            &start,
+                            j,
+                            &mut self.rng,
+                            &options,
+                            &stop,
+                        );
+                        spent += out.steps;
+                        if let Some(s) = out.accepted {
+                            self.crossovers += 1;
+                            start = s;
+                            break;
+                        }
                     }
+                    self.steps_before += spent;
                 }
-                self.steps_before += spent;
-                if let Some(s) = found {
-                    self.crossovers += 1;
-                    self.restart_from(&s);
-                    self.absorb(clock.now_ms() - origin_ms, f64::NAN);
-                }
+                self.restart_from(&start);
+                self.absorb(clock.now_ms() - origin_ms, f64::NAN);
             }
         }
     }
@@ -414,9 +412,8 @@ impl Portfolio {
     pub fn exchange(&mut self) {
         let reports: Vec<WorkerReport> = self.workers.iter().map(Worker::report).collect();
         for (w, m) in self.workers.iter_mut().zip(plan_exchange(&reports)) {
-            if self.options.crossover || !matches!(m, Message::Merge(_)) {
-                w.receive(m);
-            }
+            w.set_crossover(self.options.crossover);
+            w.receive(m);
         }
         self.rounds += 1;
     }

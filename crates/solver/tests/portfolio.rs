@@ -213,7 +213,7 @@ fn plan_sends_the_best_to_worse_and_finished_workers() {
     let plan = plan_exchange(&[report(&worse, false), report(&a, false), none.clone()]);
     assert_eq!(plan[0], Message::Adopt(a.clone()));
     assert_eq!(plan[2], Message::Adopt(a.clone()));
-    assert_eq!(plan[1], Message::Merge(vec![worse.clone()]));
+    assert_eq!(plan[1], Message::Continue);
     // Equal counts continue; a finished holder restarts from its own best.
     let plan = plan_exchange(&[report(&a, true), report(&a, false)]);
     assert_eq!(plan[0], Message::Adopt(a.clone()));
