@@ -28,9 +28,9 @@ const EXIT_OBTUSE: u8 = 3;
     nonobtuse solve a.instance.json --jobs 2 --steps 20000 --seed 5 -o a.solution.json\n\n\
     Each solution is verified exactly before it is written; one that fails is not written.\n\
     --from warm-starts from existing solutions (ours or anyone's; only their Steiner points are\n\
-    used). A file is used for the instance given; a folder or zip is matched to the instances\n\
-    by instance_uid (several for one uid: the one with the fewest Steiner points; instances\n\
-    without one start from scratch). An unreadable or unparsable --from file is an error and\n\
+    used). A file given with one instance is used for it; otherwise solutions are matched to\n\
+    the instances by instance_uid (several for one uid: the one with the fewest Steiner\n\
+    points; instances without one start from scratch). An unreadable or unparsable --from file is an error and\n\
     nothing is written; a solution that does not fit its instance (other uid, point outside\n\
     the region, bad index) fails that instance, which is not written.\n\
     With --steps the run is deterministic: the same seed, --jobs and --steps give the same\n\
@@ -68,7 +68,7 @@ pub struct Args {
     /// Seconds between exchanges (without --steps, with --jobs > 1).
     #[arg(long, default_value_t = 1.0)]
     exchange: f64,
-    /// Exchange by warm start only (no disk crossover of the best with the others).
+    /// Exchange by warm start only (no disk crossover of the best with a worse search's own).
     #[arg(long)]
     no_crossover: bool,
 }
@@ -332,12 +332,14 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             }
         },
     };
-    // A single --from file goes with whatever instance is given (a uid mismatch is then
-    // reported as that instance's error); folders and zips are matched by uid.
-    let single_from = args.from.as_ref().is_some_and(|p| {
-        p.is_file() && !p.extension().is_some_and(|e| e.eq_ignore_ascii_case("zip"))
-    });
     let instances = load_instances(&args.inputs);
+    // A --from file given with one instance goes with it (a uid mismatch is then reported
+    // as that instance's error); folders and zips, or a file with several instances, are
+    // matched by uid.
+    let single_from = instances.len() == 1
+        && args.from.as_ref().is_some_and(|p| {
+            p.is_file() && !p.extension().is_some_and(|e| e.eq_ignore_ascii_case("zip"))
+        });
     if instances.is_empty() {
         return Err("no instance files found".to_string());
     }
