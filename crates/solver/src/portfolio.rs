@@ -11,7 +11,7 @@
 //!   [`crossover`](crate::crossover) of `B` with its own best solution `J` (and one pure
 //!   removal from `B`); it then restarts (a warm start with a fresh seed derived from its
 //!   own) from an accepted crossover result, which has fewer points than `B`, or else from
-//!   `B` itself. Crossovers use at most half of the next round;
+//!   `B` itself. Crossovers use at most a quarter of the next round (wall-clock runs);
 //! - workers as good as `B` continue.
 //!
 //! Exchange passes [`Solution`] values only (no shared state), so the same scheme works
@@ -32,6 +32,9 @@ use rand_pcg::Pcg64;
 
 use crate::crossover::{CrossoverOptions, crossover_until};
 use crate::{Clock, HistoryPoint, SOLVER_VERSION, Session, SolverError, SolverOptions};
+
+/// Share of a wall-clock round a worker may spend on crossovers before it restarts.
+const CROSSOVER_SHARE: f64 = 0.25;
 
 /// Options of a [`Portfolio`].
 #[derive(Debug, Clone, PartialEq)]
@@ -193,6 +196,11 @@ impl Worker {
         self.steps_before + self.session.progress().steps
     }
 
+    /// The current session (for its progress and snapshot, e.g. to draw it).
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
     /// The worker's seed.
     pub fn seed(&self) -> u64 {
         self.seed
@@ -281,9 +289,12 @@ impl Worker {
         deadline_ms: f64,
         max_steps: Option<u64>,
     ) {
-        // Crossovers may use at most half of the round.
         let now = clock.now_ms();
-        self.handle_pending(clock, origin_ms, now + (deadline_ms - now) / 2.0);
+        self.handle_pending(
+            clock,
+            origin_ms,
+            now + (deadline_ms - now) * CROSSOVER_SHARE,
+        );
         loop {
             let now = clock.now_ms();
             if now >= deadline_ms || self.finished() || max_steps.is_some_and(|m| self.steps() >= m)
