@@ -3,7 +3,10 @@
 //! best known counts.
 //!
 //! `cargo run --release -p nonobtuse-solver --example improve_bench -- [--time S] [--seed N]
-//! [--set FILE] [--out DIR] [--cache DIR] [INSTANCE_FILE_OR_UID...]`
+//! [--set FILE] [--out DIR] [--cache DIR] [--cpu] [INSTANCE_FILE_OR_UID...]`
+//!
+//! With `--cpu` the time budget counts this process's CPU time instead of wall time (steadier
+//! on a shared machine; clock ticks of 10 ms).
 //!
 //! With `--cache DIR` the constructed solutions are stored in (and later read from)
 //! `DIR/<uid>.seed<N>.constructed.json`, so repeated runs skip construction (`c_ms` is then
@@ -58,6 +61,17 @@ fn best_known() -> BTreeMap<String, usize> {
     out
 }
 
+/// CPU time of this process in seconds (user + system, from `/proc/self/stat`; Linux only).
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may contain spaces).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = f.get(11)?.parse().ok()?;
+    let stime: f64 = f.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
 /// Runs the session to its first non-obtuse state (or the end of construction).
 fn construct(inst: &Instance, seed: u64) -> Option<nonobtuse_model::Solution> {
     let mut session = Session::new(
@@ -85,6 +99,7 @@ fn main() {
     let mut set: Option<String> = None;
     let mut out_dir: Option<PathBuf> = None;
     let mut cache: Option<PathBuf> = None;
+    let mut cpu = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -99,6 +114,10 @@ fn main() {
             "--out" => {
                 out_dir = Some(PathBuf::from(&args[i + 1]));
                 args.drain(i..i + 2);
+            }
+            "--cpu" => {
+                cpu = true;
+                args.remove(i);
             }
             "--cache" => {
                 cache = Some(PathBuf::from(&args[i + 1]));
@@ -178,9 +197,17 @@ fn main() {
         let constructed = cdt.steiner_count();
         let mut imp = Improver::new(seed);
         let t1 = Instant::now();
+        let c1 = cpu_seconds();
+        let elapsed = || {
+            if cpu && let (Some(a), Some(b)) = (c1, cpu_seconds()) {
+                b - a
+            } else {
+                t1.elapsed().as_secs_f64()
+            }
+        };
         // Wall time per move kind (ms).
         let mut kind_ms = [0.0f64; 5];
-        while t1.elapsed().as_secs_f64() < time_s {
+        while elapsed() < time_s {
             let ts = Instant::now();
             let kind = match imp.step(&mut cdt) {
                 MoveOutcome::Idle => break,

@@ -32,9 +32,7 @@ use num_traits::{One, Signed, Zero};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use crate::geom::{
-    self, MAX_CANDIDATE_BITS, Recipe, circumcenter, fan_violations, foot_inside, strictly_inside,
-};
+use crate::geom::{self, MAX_CANDIDATE_BITS, Recipe, fan_violations, foot_inside, strictly_inside};
 
 /// Largest cluster removed by one destroy-and-repair move.
 const MAX_CLUSTER: usize = 10;
@@ -424,9 +422,9 @@ impl Improver {
             .filter(|&t| cdt.in_region(t))
             .collect();
         let disks = obtuse_disks(cdt);
-        if budget == 1 && !disks_meet(&disks) {
-            // No point lies in every obtuse triangle's circumdisk: one insertion cannot
-            // destroy them all.
+        if budget == 1 && !disks_meet(&disks) || budget == 2 && !two_cover(&disks) {
+            // No point lies in every obtuse triangle's circumdisk (no two points cover all
+            // disks): one insertion (two) cannot destroy them all.
             return false;
         }
         // With one insertion left, the point must lie in every obtuse circumdisk: candidates
@@ -504,6 +502,9 @@ impl Improver {
             0 => false,
             1 => self.repair(cdt, cp, 1),
             2 => {
+                if !two_cover(&obtuse_disks(cdt)) {
+                    return false;
+                }
                 let cands = self.greedy_scored(cdt);
                 for (p, t) in cands.into_iter().take(BRANCHES_LAST) {
                     let inner = cdt.checkpoint();
@@ -550,6 +551,9 @@ impl Improver {
         obt.truncate(REPAIR_TARGETS);
         let mut cands: Vec<(Point, TriId)> = Vec::new();
         for &t in &obt {
+            if cands.len() >= MAX_REPAIR_TRIALS {
+                break;
+            }
             for p in local_candidates(cdt, t, &[]) {
                 cands.push((p, t));
             }
@@ -912,6 +916,42 @@ fn disks_meet(disks: &[Disk]) -> bool {
     true
 }
 
+/// The disks split into two groups of pairwise overlapping disks (the complement of the
+/// overlap graph is bipartite): a necessary condition for two points to meet every disk.
+fn two_cover(disks: &[Disk]) -> bool {
+    let n = disks.len();
+    if n <= 2 {
+        return true;
+    }
+    let meet = |i: usize, j: usize| {
+        let ((c1, r1), (c2, r2)) = (disks[i], disks[j]);
+        let d = ((c1.0 - c2.0).powi(2) + (c1.1 - c2.1).powi(2)).sqrt();
+        d <= (r1.sqrt() + r2.sqrt()) * (1.0 + 1e-6)
+    };
+    let mut color = vec![0u8; n];
+    for start in 0..n {
+        if color[start] != 0 {
+            continue;
+        }
+        color[start] = 1;
+        let mut stack = vec![start];
+        while let Some(i) = stack.pop() {
+            for j in 0..n {
+                if j == i || meet(i, j) {
+                    continue;
+                }
+                if color[j] == 0 {
+                    color[j] = 3 - color[i];
+                    stack.push(j);
+                } else if color[j] == color[i] {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
 /// `p` lies in every disk (closed, with a small relative slack).
 fn in_all_disks(p: &Point, disks: &[Disk]) -> bool {
     in_all_f(p.to_f64(), disks)
@@ -1230,15 +1270,12 @@ fn local_candidates(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
             }
         }
     }
+    // A simple point near the circumcentre (the exact centre costs more than it helps).
     if let Some((cf, r2)) = own
         && ok(cf)
-        && let Some(c) = circumcenter(q, a, b)
+        && let Some(s) = fast_snap(cf.0, cf.1, r2.sqrt() / 64.0)
     {
-        if c.bit_size() <= 64 {
-            out.push(c);
-        } else if let Some(s) = fast_snap(cf.0, cf.1, r2.sqrt() / 64.0) {
-            out.push(s);
-        }
+        out.push(s);
     }
     if ok(((af.0 + bf.0) / 2.0, (af.1 + bf.1) / 2.0)) {
         out.push(Point::midpoint(a, b));
