@@ -1799,6 +1799,78 @@ mod tests {
     }
 
     #[test]
+    fn two_cover_needs_two_groups_of_overlapping_disks() {
+        let unit = |x: f64, y: f64| ((x, y), 1.0);
+        // Two separated pairs: two points suffice.
+        assert!(two_cover(&[
+            unit(0.0, 0.0),
+            unit(1.0, 0.0),
+            unit(10.0, 0.0),
+            unit(11.0, 0.0)
+        ]));
+        // Three pairwise far-apart disks: no two points meet all three.
+        assert!(!two_cover(&[
+            unit(0.0, 0.0),
+            unit(10.0, 0.0),
+            unit(20.0, 0.0)
+        ]));
+        assert!(two_cover(&[unit(0.0, 0.0), unit(10.0, 0.0)]));
+        assert!(disks_meet(&[unit(0.0, 0.0), unit(1.5, 0.0)]));
+        assert!(!disks_meet(&[unit(0.0, 0.0), unit(2.5, 0.0)]));
+    }
+
+    #[test]
+    fn segment_candidates_lie_inside_the_segment_and_the_needed_disks() {
+        let (a, b) = (Point::from_i64(0, 0), Point::from_i64(10, 0));
+        // Chain above the segment (segment on the left of each edge): 10,0 -> 5,5 -> 0,0.
+        let chain = vec![
+            (Point::from_i64(10, 0), Point::from_i64(5, 5)),
+            (Point::from_i64(5, 5), Point::from_i64(0, 0)),
+        ];
+        let c = seg_candidates(&a, &b, &chain, &[]);
+        // The foot of the apex gives two right isosceles triangles.
+        assert!(c.contains(&Point::from_i64(5, 0)));
+        for x in &c {
+            assert_eq!(on_segment(x, &a, &b), SegmentPosition::Interior);
+        }
+        // A needed disk around (2, 0) of radius 1 excludes the foot at (5, 0).
+        let need = [((2.0, 0.0), 1.0)];
+        for x in seg_candidates(&a, &b, &chain, &need) {
+            let (fx, fy) = x.to_f64();
+            assert!((fx - 2.0).powi(2) + fy * fy <= 1.0 + 1e-6, "{x}");
+        }
+        // A needed disk away from the segment leaves nothing.
+        assert!(seg_candidates(&a, &b, &chain, &[((5.0, 20.0), 1.0)]).is_empty());
+    }
+
+    #[test]
+    fn local_candidates_lie_in_the_circumdisk() {
+        // An obtuse triangle (obtuse at (5, 1)) inside a square region.
+        let pts = vec![
+            Point::from_i64(0, 0),
+            Point::from_i64(10, 0),
+            Point::from_i64(10, 10),
+            Point::from_i64(0, 10),
+            Point::from_i64(5, 1),
+        ];
+        let cdt = Cdt::new(pts, &[0, 1, 2, 3], &[]).unwrap();
+        let obt = cdt.obtuse_triangles();
+        assert!(!obt.is_empty());
+        for t in obt {
+            let ((cx, cy), r2) = tri_disk(&cdt, t).unwrap();
+            let c = local_candidates(&cdt, t, &[]);
+            assert!(!c.is_empty());
+            for x in c {
+                let (fx, fy) = x.to_f64();
+                assert!(
+                    (fx - cx).powi(2) + (fy - cy).powi(2) <= r2 * (1.0 + 1e-6),
+                    "{x}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn center_candidates_of_a_square() {
         let sq = [
             Point::from_i64(0, 0),
