@@ -25,6 +25,11 @@ const LOOKAHEAD_CHILDREN: usize = 12;
 const MAX_RESETS: u32 = 4;
 /// Extra improving moves applied in one construction step (for other targets).
 const BATCH: usize = 6;
+/// A new point closer than this fraction of its target's longest edge to a neighbour is
+/// charged for crowding.
+const CROWD_RATIO: f64 = 0.05;
+/// Cost per halving of the distance below the crowding limit.
+const CROWD_WEIGHT: f64 = 0.3;
 /// Steiner points removed by one kick.
 const MAX_KICK: usize = 8;
 /// Triangles with a smaller angle than this (degrees) count as needles in the move cost.
@@ -520,15 +525,60 @@ impl Engine {
     /// adds no point).
     fn trial(&mut self, p: &Point, hint: TriId) -> Option<f64> {
         let before = self.cdt.steiner_count();
+        let scale = if self.cdt.is_triangle(hint) {
+            self.longest_f64(hint)
+        } else {
+            0.0
+        };
         let cp = self.cdt.checkpoint();
         let ok = self.cdt.insert_from(p.clone(), hint).is_ok() && self.cdt.steiner_count() > before;
         let c = if ok {
-            Some(cost_of(&self.cdt) + self.sliver_weight() * self.slivers_since(&cp) as f64)
+            let crowd = self.crowding(p, &cp, scale);
+            Some(
+                cost_of(&self.cdt)
+                    + self.sliver_weight() * self.slivers_since(&cp) as f64
+                    + CROWD_WEIGHT * crowd,
+            )
         } else {
             None
         };
         self.cdt.rollback(cp);
         c
+    }
+
+    /// Longest edge of triangle `t` (floats).
+    fn longest_f64(&self, t: TriId) -> f64 {
+        let [a, b, c] = self.cdt.triangle(t).map(|v| self.cdt.point(v).to_f64());
+        [(a, b), (b, c), (c, a)]
+            .iter()
+            .map(|(p, q)| ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt())
+            .fold(0.0, f64::max)
+    }
+
+    /// How much closer than [`CROWD_RATIO`] · `scale` the new point `p` comes to its
+    /// nearest neighbour, in halvings (0 when it keeps its distance). Points crowded next
+    /// to existing ones start cascades of ever smaller obtuse triangles.
+    fn crowding(&self, p: &Point, cp: &nonobtuse_cdt::Checkpoint, scale: f64) -> f64 {
+        if scale <= 0.0 {
+            return 0.0;
+        }
+        let (px, py) = p.to_f64();
+        let mut nearest = f64::INFINITY;
+        for t in self.cdt.created_since(cp) {
+            for v in self.cdt.triangle(t) {
+                let (x, y) = self.cdt.point(v).to_f64();
+                let d = ((x - px).powi(2) + (y - py).powi(2)).sqrt();
+                if d > 0.0 {
+                    nearest = nearest.min(d);
+                }
+            }
+        }
+        let limit = CROWD_RATIO * scale;
+        if nearest.is_finite() && nearest < limit {
+            (limit / nearest).log2().min(8.0)
+        } else {
+            0.0
+        }
     }
 
     /// Region triangles created since `cp` with a smallest angle under [`SLIVER_DEG`]
