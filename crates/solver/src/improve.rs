@@ -11,8 +11,9 @@
 //!   constrained edges, and the local candidates of the obtuse triangles left;
 //! - **cluster** (Gwamegi's destroy-and-repair, §1): delete every Steiner point within
 //!   `r = sqrt(U·w)·d` of a random seed point (d = distance to its nearest Steiner
-//!   neighbour), then repair greedily with at most k − 1 insertions; `w` starts at 2, grows by
-//!   1 after a full round of failures and is reset to 2 after a success;
+//!   neighbour), then repair with at most k − 1 insertions (greedy while more than two are
+//!   left, then the small search below); `w` starts at 2, grows by 1 after a full round of
+//!   failures and is reset to 2 after a success;
 //! - **relocate** (plateau): move one point to another exact fan centre of its hole that
 //!   keeps the state non-obtuse.
 //!
@@ -20,6 +21,15 @@
 //! some triples. After every accepted move the changed neighbourhood is queued again (local
 //! re-examination); when the queue runs dry a round of cluster moves and relocations (half
 //! each) follows, and coordinates are polished.
+//!
+//! Repairs with two insertions left are a depth-2 search: the cheapest few first insertions
+//! (cost `#Steiner + 2·#non-superseded + 1.1·#obtuse`), each followed by an exhaustive
+//! single-point search for the last one. Failed moves are kept cheap by necessary conditions
+//! checked in floating point before any exact construction: a last point must lie in every
+//! obtuse triangle's circumdisk (so the disks must meet pairwise, and two points need the
+//! disks to split into two pairwise-meeting groups), and a candidate for one obtuse triangle
+//! must lie in its circumdisk. Floats only prune; every acceptance is an exact insertion
+//! into the kernel followed by its exact obtuse count.
 //!
 //! Work comes in cheap deterministic units ([`Improver::step`]); a seed and a number of steps
 //! reproduce a run. [`polish`] simplifies coordinates (Phase C) and [`cdt_from_solution`] warm
