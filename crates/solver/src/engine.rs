@@ -17,6 +17,9 @@ use crate::{Phase, Snapshot};
 
 /// Obtuse triangles targeted per construction step.
 const MAX_TARGETS: usize = 8;
+/// Lookahead is on once at most this many obtuse triangles are left (or a quarter of the
+/// input CDT's).
+const LOOKAHEAD_FROM: usize = 8;
 /// Root moves that get a second-level lookahead.
 const LOOKAHEAD_ROOTS: usize = 4;
 /// Follow-up moves evaluated per lookahead root.
@@ -78,6 +81,8 @@ pub struct Engine {
     /// Use the terminal-edge (LEPP) fallback when stalled. On only when the instance has
     /// constraint segments: measured to help there and to hurt on plain point sets.
     lepp: bool,
+    /// Obtuse triangles in the CDT of the input.
+    initial_obtuse: usize,
 }
 
 fn cost_of(cdt: &Cdt) -> f64 {
@@ -126,6 +131,7 @@ impl Engine {
         )
         .map_err(|e| e.to_string())?;
         let cdt = start.unwrap_or_else(|| cdt_initial.clone());
+        let cdt_initial_obtuse = cdt_initial.obtuse_count();
         let n = instance.points.len() as u64;
         let mut e = Engine {
             cdt,
@@ -155,6 +161,7 @@ impl Engine {
                 .unwrap_or(0)
                 .max(MAX_CANDIDATE_BITS),
             lepp: !instance.constraints.is_empty(),
+            initial_obtuse: cdt_initial_obtuse,
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -899,7 +906,7 @@ impl Engine {
             }
         }
         // Lookahead on the best few roots.
-        let chosen = if scored.len() > 1 && self.cdt.obtuse_count() > 1 {
+        let chosen = if scored.len() > 1 && self.cdt.obtuse_count() > 1 && self.lookahead() {
             let roots = scored.len().min(LOOKAHEAD_ROOTS);
             let mut best_i = 0;
             let mut best_v = f64::INFINITY;
@@ -944,6 +951,12 @@ impl Engine {
     /// Cost per coordinate bit in this attempt.
     fn bit_weight(&self) -> f64 {
         [BIT_WEIGHT, 0.0, 5.0 * BIT_WEIGHT][(self.attempt as usize / 2) % 3]
+    }
+
+    /// Depth-2 lookahead pays off in the endgame (few obtuse triangles left, each fix likely
+    /// to create another); early on, plain greedy steps are cheaper per obtuse triangle fixed.
+    fn lookahead(&self) -> bool {
+        self.cdt.obtuse_count() <= LOOKAHEAD_FROM.max(self.initial_obtuse / 4)
     }
 
     /// Cost per needle triangle created, in this attempt.
