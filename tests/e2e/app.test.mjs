@@ -563,6 +563,40 @@ describe('nonobtuse web app', () => {
     }
   });
 
+  test('with 2 workers (?workers=2) one instance is searched by both seeds; the download is verified and its meta lists them', async () => {
+    const other = await page.context().newPage();
+    const errors = [];
+    other.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
+    other.on('pageerror', (err) => errors.push(err.message));
+    try {
+      await other.goto(`${baseUrl}?workers=2`);
+      await other.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+      await other.setInputFiles('#file-input', [join(FIX, CHALLENGE[1])]);
+      const uid = 'point-set_10_c04b0024';
+      await other.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      await other.click(`#instances li[data-uid="${uid}"]`);
+      await other.fill('#budget', '3');
+      await other.fill('#seed', '11');
+      await other.selectOption('#speed', { index: 4 });
+      await other.click('#start');
+      await other.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 90_000 });
+      const log = await other.$$eval('#messages li', (lis) => lis.map((li) => li.textContent ?? ''));
+      assert.ok(log.some((t) => /2 workers search it \(seeds 11, 12\)/.test(t)), `the log names the group: ${log.join(' | ')}`);
+      const [dl] = await Promise.all([other.waitForEvent('download'), other.click('#download')]);
+      const file = join(scratch, `portfolio-${dl.suggestedFilename()}`);
+      await dl.saveAs(file);
+      const sol = JSON.parse(readFileSync(file, 'utf8'));
+      assert.equal(sol.instance_uid, uid);
+      assert.equal(sol.meta.jobs, 2);
+      assert.deepEqual(sol.meta.seeds, [11, 12]);
+      assert.ok([11, 12].includes(sol.meta.seed), `the solution comes from one of the group's seeds (${sol.meta.seed})`);
+      cliVerify(join(FIX, CHALLENGE[1]), file);
+      assert.deepEqual(errors, []);
+    } finally {
+      await other.close();
+    }
+  });
+
   test('no console errors and no request to another origin', () => {
     assert.deepEqual(problems, []);
     assert.deepEqual(foreign, []);

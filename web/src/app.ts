@@ -120,7 +120,9 @@ export class App {
     this.renderer.onDrawn = (frames) => {
       $('canvas').dataset['frames'] = String(frames);
     };
-    const size = poolSize(navigator.hardwareConcurrency);
+    // `?workers=N` overrides the pool size (e.g. a portfolio of 2 on a 2-core machine).
+    const asked = Number(/(?:^|[?&])workers=(\d+)(?:&|$)/.exec(location.search)?.[1]);
+    const size = asked >= 1 && asked <= 16 ? asked : poolSize(navigator.hardwareConcurrency);
     this.pool = new SolverPool(
       makeWorker,
       size,
@@ -129,6 +131,8 @@ export class App {
         crashed: (jobId, message) => this.onCrash(jobId, message),
       },
       (PACES[this.paceIndex] ?? PACES[0])!.pace,
+      // Spare workers join a job with other seeds and exchange solutions (portfolio.ts).
+      { portfolio: true },
     );
     this.rpc = new WorkerRpc(makeWorker, (message) => {
       this.log('error', undefined, `the parse/verify worker crashed (${message}); a new one was started`);
@@ -589,6 +593,10 @@ export class App {
       paused,
       ...(from ? { startJson: from.json } : {}),
     });
+    const seeds = this.pool.seedsOf(item.jobId);
+    if (seeds && seeds.length > 1) {
+      this.log('info', item.uid, `${seeds.length} workers search it (seeds ${seeds.join(', ')}), exchanging their best solutions`);
+    }
     this.updateRow(item);
     if (item === this.selected) {
       this.redraw(false);

@@ -117,8 +117,14 @@ export type Request =
       live: boolean;
       /** warm start: the search continues from this solution (official JSON) */
       startJson?: string | undefined;
+      /** the seeds of the job's portfolio group when several workers search it (solution meta) */
+      seeds?: number[] | undefined;
     }
   | { type: 'control'; id: number; action: Control }
+  /** portfolio: post the job's best solution now (a `best` reply, none if there is none yet) */
+  | { type: 'report'; id: number }
+  /** portfolio: continue the job from this better solution (warm start, own seed, rest of the budget) */
+  | { type: 'restart'; id: number; startJson: string }
   | { type: 'pace'; id: number; pace: Pace }
   | { type: 'live'; id: number; live: boolean };
 

@@ -15,6 +15,7 @@ import {
   shouldPost,
   transferables,
 } from './protocol';
+import { withGroupMeta } from './portfolio';
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -54,6 +55,9 @@ interface Job {
   paused: boolean;
   live: boolean;
   budgetMs: number;
+  seed: number;
+  /** seeds of the portfolio group (recorded in the solution meta), undefined when alone */
+  seeds: number[] | undefined;
   /** running time before the current run (pauses excluded) */
   activeMs: number;
   /** start of the current run, undefined while paused */
@@ -140,8 +144,9 @@ function fail(j: Job, err: unknown): void {
 }
 
 function bestVerified(j: Job): { json: string; verified: Verified } | null {
-  const json = j.solver.bestSolutionJson();
-  if (json === undefined) return null;
+  const raw = j.solver.bestSolutionJson();
+  if (raw === undefined) return null;
+  const json = j.seeds !== undefined && j.seeds.length > 1 ? withGroupMeta(raw, j.seeds) : raw;
   return { json, verified: verify(j.instanceJson, json) };
 }
 
@@ -236,6 +241,8 @@ function handle(req: Request): void {
         paused: req.paused,
         live: req.live,
         budgetMs: req.options.timeLimitMs,
+        seed: req.options.seed,
+        seeds: req.seeds,
         activeMs: 0,
         runningSince: req.paused ? undefined : performance.now(),
         lastPost: -Infinity,
@@ -290,6 +297,37 @@ function handle(req: Request): void {
           finish(j, true);
           return;
       }
+      return;
+    }
+    case 'report': {
+      const j = job;
+      if (!j || j.id !== req.id || j.finished) return;
+      try {
+        const best = bestVerified(j);
+        if (best) post({ type: 'best', id: j.id, solutionJson: best.json, verified: best.verified });
+      } catch (err) {
+        if (isCrash(err)) crash(err);
+        fail(j, err);
+      }
+      return;
+    }
+    case 'restart': {
+      const j = job;
+      if (!j || j.id !== req.id || j.finished) return;
+      let next: Solver;
+      try {
+        const timeLimitMs = Math.max(1, j.budgetMs - elapsed(j));
+        next = Solver.fromSolution(j.instanceJson, req.startJson, { seed: j.seed, timeLimitMs });
+      } catch (err) {
+        if (isCrash(err)) crash(err);
+        return; // the offered start is unusable: keep the current search
+      }
+      try {
+        j.solver.free();
+      } catch {
+        // ignore
+      }
+      j.solver = next;
       return;
     }
     case 'pace': {
