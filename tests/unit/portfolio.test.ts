@@ -195,6 +195,19 @@ describe('SolverPool portfolio', () => {
     expect(w[0]!.of('restart').length + w[1]!.of('restart').length).toBe(1);
   });
 
+  it('a worse best posted before a restart arrived is not planned on (no second restart)', () => {
+    const { pool, w } = setup(2);
+    pool.enqueue(spec(1));
+    w[0]!.reply(best(1, 8));
+    w[1]!.reply(best(1, 5));
+    expect(w[0]!.of('restart').length).toBe(1);
+    w[0]!.reply(best(1, 7)); // answered an earlier report, before restarting from 5
+    expect(w[0]!.of('restart').length).toBe(1);
+    w[0]!.reply(best(1, 4)); // after the restart, better than the holder
+    expect(w[1]!.of('restart')).toEqual([{ type: 'restart', id: 1, startJson: 'S4/0' }]);
+    expect(w[0]!.of('restart').length).toBe(1);
+  });
+
   it('an obtuse member adopts a non-obtuse best; obtuse bests are not shared', () => {
     const { pool, w } = setup(2);
     pool.enqueue(spec(1));

@@ -45,6 +45,9 @@ interface Slot {
   group?: Group | undefined;
   /** a helper asked to stop to make room for a queued job */
   leaving?: boolean;
+  /** the start of the member's last restart: a later best that is worse was posted before the
+   * restart (the warm-started search never falls behind its start) and is not planned on */
+  floor?: BestSummary | undefined;
 }
 
 interface GroupBest {
@@ -236,6 +239,7 @@ export class SolverPool {
     slot.jobId = undefined;
     slot.group = undefined;
     slot.leaving = false;
+    slot.floor = undefined;
     g.members = g.members.filter((m) => m !== slot);
     g.reports.delete(slot);
     if (g.members.length === 0) this.groups.delete(g.id);
@@ -266,10 +270,11 @@ export class SolverPool {
       }
       case 'best': {
         const summary = summarize(reply.verified.report);
-        g.reports.set(slot, { json: reply.solutionJson, verified: reply.verified, summary });
         if (this.offer(g, reply.solutionJson, reply.verified)) {
           this.events.reply(g.id, { ...reply });
         }
+        if (slot.floor && compareBest(summary, slot.floor) > 0) return; // stale: sent before the restart
+        g.reports.set(slot, { json: reply.solutionJson, verified: reply.verified, summary });
         this.plan(g);
         return;
       }
@@ -327,6 +332,7 @@ export class SolverPool {
       const to = members[i]!;
       if (!from) return;
       g.reports.set(to, undefined);
+      to.floor = from.summary;
       to.worker.postMessage({ type: 'restart', id: g.id, startJson: from.json });
     });
   }
