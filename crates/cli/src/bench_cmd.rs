@@ -236,7 +236,13 @@ fn print_total(label: &str, rows: &[&Row]) {
     let steiner: usize = rows.iter().filter_map(|r| r.steiner).sum();
     let best: usize = rows.iter().filter_map(|r| r.best).sum();
     let ok = rows.iter().filter(|r| r.ok && r.obtuse == Some(0)).count();
-    let score: f64 = rows.iter().filter_map(|r| r.score()).sum();
+    let scores: Vec<f64> = rows.iter().filter_map(|r| r.score()).collect();
+    // Rows without a best-known count (and non-obtuse) have no score: leave them out.
+    let score = if scores.is_empty() {
+        "-".to_string()
+    } else {
+        format!("{:.2}/{}", scores.iter().sum::<f64>(), scores.len())
+    };
     let mut firsts: Vec<f64> = rows.iter().filter_map(|r| r.first_ms).collect();
     let max_first = firsts
         .iter()
@@ -249,12 +255,11 @@ fn print_total(label: &str, rows: &[&Row]) {
         "-".into()
     };
     println!(
-        "{label:<28} {:>4} inst {n:>6} pts  steiner {steiner:>6}  best {best:>6}  ratio {ratio:>6}  non-obtuse {ok}/{}  first median {}s max {}s  score {score:.2}/{}",
+        "{label:<28} {:>4} inst {n:>6} pts  steiner {steiner:>6}  best {best:>6}  ratio {ratio:>6}  non-obtuse {ok}/{}  first median {}s max {}s  score {score}",
         rows.len(),
         rows.len(),
         fmt_s(med),
         fmt_s(max_first),
-        rows.len()
     );
 }
 
