@@ -544,7 +544,7 @@ impl Engine {
             Some(
                 cost_of(&self.cdt)
                     + self.sliver_weight() * self.slivers_since(&cp) as f64
-                    + CROWD_WEIGHT * crowd,
+                    + self.crowd_weight() * crowd,
             )
         } else {
             None
@@ -953,6 +953,11 @@ impl Engine {
         [BIT_WEIGHT, 0.0, 5.0 * BIT_WEIGHT][(self.attempt as usize / 2) % 3]
     }
 
+    /// Off on axis-parallel inputs, like the needle charge (grid points sit close together).
+    fn crowd_weight(&self) -> f64 {
+        if self.axis { 0.0 } else { CROWD_WEIGHT }
+    }
+
     /// Depth-2 lookahead pays off in the endgame (few obtuse triangles left, each fix likely
     /// to create another); early on, plain greedy steps are cheaper per obtuse triangle fixed.
     fn lookahead(&self) -> bool {
@@ -960,7 +965,12 @@ impl Engine {
     }
 
     /// Cost per needle triangle created, in this attempt.
+    /// Off on axis-parallel inputs: the grid method's thin rectangles split into needles
+    /// that are right-angled and final.
     fn sliver_weight(&self) -> f64 {
+        if self.axis {
+            return 0.0;
+        }
         [SLIVER_WEIGHT, 2.0 * SLIVER_WEIGHT, 0.5 * SLIVER_WEIGHT][self.attempt as usize % 3]
     }
 
