@@ -2,23 +2,16 @@
 //! reproducible; warm starts round-trip; redundant points are removed; the final states pass
 //! the independent verifier.
 
-use std::path::PathBuf;
+mod common;
+use common::challenge;
 
 use nonobtuse_cdt::Cdt;
 use nonobtuse_exact::Point;
-use nonobtuse_model::{Instance, Solution, parse_instance};
+use nonobtuse_model::{Instance, Solution};
 use nonobtuse_solver::improve::{
     Improver, MoveKind, MoveOutcome, cdt_from_solution, polish, solution_from_cdt,
 };
 use nonobtuse_solver::{Phase, Session, SolverOptions};
-
-fn challenge(uid: &str) -> Instance {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/instances/challenge")
-        .join(format!("{uid}.instance.json"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    parse_instance(&text).unwrap()
-}
 
 /// The session's first non-obtuse state, as a solution.
 fn first_feasible(instance: &Instance, seed: u64) -> Solution {

@@ -1,9 +1,10 @@
 //! Portfolio (seeded searches exchanging solutions), disk crossover and the anytime history.
 //! Every solution is checked with the independent verifier.
 
-use std::path::PathBuf;
+mod common;
+use common::{assert_non_obtuse, challenge};
 
-use nonobtuse_model::{Instance, Solution, parse_instance, solution_to_json};
+use nonobtuse_model::{Instance, Solution, solution_to_json};
 use nonobtuse_solver::crossover::{CrossoverOptions, crossover};
 use nonobtuse_solver::portfolio::{
     Message, Portfolio, PortfolioOptions, WorkerReport, plan_exchange,
@@ -11,33 +12,12 @@ use nonobtuse_solver::portfolio::{
 use nonobtuse_solver::{Clock, Session, SolverOptions};
 use rand_core::SeedableRng;
 
-fn challenge(uid: &str) -> Instance {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/instances/challenge")
-        .join(format!("{uid}.instance.json"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    parse_instance(&text).unwrap()
-}
-
 /// A clock that never advances (tests must not depend on time).
 struct Frozen;
 impl Clock for Frozen {
     fn now_ms(&self) -> f64 {
         0.0
     }
-}
-
-fn assert_non_obtuse(instance: &Instance, sol: &Solution) {
-    let r = nonobtuse_verify::verify(instance, sol);
-    assert!(
-        r.non_obtuse(),
-        "{}: valid={} obtuse={} errors={:?}",
-        instance.uid,
-        r.valid,
-        r.obtuse_triangles,
-        r.errors.iter().map(|e| &e.message).collect::<Vec<_>>()
-    );
-    assert_eq!(r.steiner_points, sol.steiner.len());
 }
 
 fn session_solution(instance: &Instance, seed: u64, steps: u64) -> (Session, Solution) {

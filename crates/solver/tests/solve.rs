@@ -1,19 +1,12 @@
 //! End-to-end: the solver reaches a non-obtuse triangulation that the independent verifier
 //! accepts, on small challenge instances of every type and on hand-made degenerate inputs.
 
-use std::path::PathBuf;
+mod common;
+use common::{assert_non_obtuse, challenge};
 
 use nonobtuse_exact::{BigInt, Point};
-use nonobtuse_model::{Instance, Solution, parse_instance, solution_to_json};
+use nonobtuse_model::{Instance, Solution, solution_to_json};
 use nonobtuse_solver::{Session, SolverOptions};
-
-fn challenge(uid: &str) -> Instance {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/instances/challenge")
-        .join(format!("{uid}.instance.json"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    parse_instance(&text).unwrap()
-}
 
 /// Runs construction to the end plus a bounded amount of improvement.
 fn solve(instance: &Instance, seed: u64, max_steps: u64) -> (Session, Solution) {
@@ -36,23 +29,6 @@ fn solve(instance: &Instance, seed: u64, max_steps: u64) -> (Session, Solution) 
     }
     let sol = s.best_solution().expect("a solution");
     (s, sol)
-}
-
-fn assert_non_obtuse(instance: &Instance, sol: &Solution) {
-    let report = nonobtuse_verify::verify(instance, sol);
-    assert!(
-        report.non_obtuse(),
-        "{}: valid={} obtuse={} errors={:?}",
-        instance.uid,
-        report.valid,
-        report.obtuse_triangles,
-        report
-            .errors
-            .iter()
-            .map(|e| e.message.clone())
-            .collect::<Vec<_>>()
-    );
-    assert_eq!(report.steiner_points, sol.steiner.len());
 }
 
 #[test]

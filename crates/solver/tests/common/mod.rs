@@ -1,0 +1,33 @@
+//! Helpers shared by the solver's integration tests (each test file uses a subset).
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use nonobtuse_model::{Instance, Solution, parse_instance};
+
+/// A challenge instance from `../shared/instances/challenge`.
+pub fn challenge(uid: &str) -> Instance {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/instances/challenge")
+        .join(format!("{uid}.instance.json"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    parse_instance(&text).unwrap()
+}
+
+/// The independent verifier accepts `sol` as valid and non-obtuse, with its Steiner count.
+pub fn assert_non_obtuse(instance: &Instance, sol: &Solution) {
+    let report = nonobtuse_verify::verify(instance, sol);
+    assert!(
+        report.non_obtuse(),
+        "{}: valid={} obtuse={} errors={:?}",
+        instance.uid,
+        report.valid,
+        report.obtuse_triangles,
+        report
+            .errors
+            .iter()
+            .map(|e| e.message.clone())
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(report.steiner_points, sol.steiner.len());
+}
