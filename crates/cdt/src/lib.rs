@@ -703,6 +703,31 @@ impl Cdt {
         out
     }
 
+    /// Every triangle slot written since `c` (live or dead now, including slots pushed
+    /// since), ascending. A slot not listed holds the same triangle as at `c`, so a
+    /// quantity summed over triangles can be updated from these slots and their
+    /// neighbours alone.
+    pub fn touched_since(&self, c: &Checkpoint) -> Vec<TriId> {
+        let entries = &self.journal[c.mark.min(self.journal.len())..];
+        let pushes = entries
+            .iter()
+            .filter(|e| matches!(e, Undo::TriPush))
+            .count() as u32;
+        let len = self.tris.len() as u32;
+        let base = len - pushes;
+        let mut out: Vec<TriId> = entries
+            .iter()
+            .filter_map(|e| match e {
+                Undo::Tri(t, _) if *t < base => Some(*t),
+                _ => None,
+            })
+            .chain(base..len)
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     // ---------------------------------------------------------------- low-level mutation
 
     #[inline]

@@ -7,7 +7,7 @@ use std::hash::{Hash, Hasher};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, ToPrimitive, Zero};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 
 use crate::number::format_rational;
 
@@ -69,6 +69,59 @@ impl Point {
         }
     }
 
+    /// The point `(x / w, y / w)` from homogeneous integers; `None` when `w` is zero.
+    /// Cheaper than building the two rationals first: one common reduction instead of one
+    /// per arithmetic step, which is what makes the constructions below fast.
+    pub fn from_homogeneous(x: BigInt, y: BigInt, w: BigInt) -> Option<Point> {
+        if w.is_zero() {
+            return None;
+        }
+        let (x, y, w) = if w.is_negative() {
+            (-x, -y, -w)
+        } else {
+            (x, y, w)
+        };
+        // Reduce each coordinate once; gcd(X, Y, W) = gcd(gx, gy) then comes cheaply, and
+        // with it divided out W is the lcm of the reduced denominators: canonical.
+        let gx = x.gcd(&w);
+        let gy = y.gcd(&w);
+        let rx = BigRational::new_raw(&x / &gx, &w / &gx);
+        let ry = BigRational::new_raw(&y / &gy, &w / &gy);
+        let g = gx.gcd(&gy);
+        let (hx, hy, hw) = if g.is_one() {
+            (x, y, w)
+        } else {
+            (x / &g, y / &g, w / &g)
+        };
+        let (fx, okx) = approx_of(&rx);
+        let (fy, oky) = approx_of(&ry);
+        let small = if hw.is_one() {
+            match (hx.to_i64(), hy.to_i64()) {
+                (Some(a), Some(b)) if a.abs() < SMALL_LIMIT && b.abs() < SMALL_LIMIT => {
+                    Some([a, b])
+                }
+                _ => None,
+            }
+        } else {
+            None
+        };
+        Some(Point {
+            x: rx,
+            y: ry,
+            hx,
+            hy,
+            hw,
+            approx: [fx, fy],
+            filter_ok: okx && oky,
+            small,
+        })
+    }
+
+    /// The homogeneous form `(X, Y, W)`: `x = X / W`, `y = Y / W`, `W > 0`, gcd 1.
+    pub fn homogeneous(&self) -> (&BigInt, &BigInt, &BigInt) {
+        (&self.hx, &self.hy, &self.hw)
+    }
+
     /// A point with integer coordinates.
     pub fn from_i64(x: i64, y: i64) -> Point {
         Point::new(
@@ -109,8 +162,10 @@ impl Point {
 
     /// The midpoint of `a` and `b`.
     pub fn midpoint(a: &Point, b: &Point) -> Point {
-        let two = BigRational::from_integer(2.into());
-        Point::new((&a.x + &b.x) / &two, (&a.y + &b.y) / &two)
+        let x = &a.hx * &b.hw + &b.hx * &a.hw;
+        let y = &a.hy * &b.hw + &b.hy * &a.hw;
+        let w = BigInt::from(2) * &a.hw * &b.hw;
+        Point::from_homogeneous(x, y, w).expect("positive weights")
     }
 
     /// `a + t (b - a)`.
@@ -132,7 +187,33 @@ impl Point {
 
     /// The foot of the perpendicular from `p` onto the line through `a` and `b`.
     pub fn foot(p: &Point, a: &Point, b: &Point) -> Option<Point> {
-        Point::projection_parameter(p, a, b).map(|t| Point::lerp(a, b, &t))
+        Point::foot_where(p, a, b, false)
+    }
+
+    /// The foot of `p` on segment ab when it lies strictly between `a` and `b`.
+    pub fn foot_inside_segment(p: &Point, a: &Point, b: &Point) -> Option<Point> {
+        Point::foot_where(p, a, b, true)
+    }
+
+    /// In homogeneous integers, with d = (b − a)·Wa·Wb and e = (p − a)·Wp·Wa:
+    /// t = (e·d)·Wb / ((d·d)·Wp) and foot = (A·(d·d)·Wp + (e·d)·d) / (Wa·(d·d)·Wp).
+    fn foot_where(p: &Point, a: &Point, b: &Point, strict: bool) -> Option<Point> {
+        let dx = &b.hx * &a.hw - &a.hx * &b.hw;
+        let dy = &b.hy * &a.hw - &a.hy * &b.hw;
+        let dd = &dx * &dx + &dy * &dy;
+        if dd.is_zero() {
+            return None;
+        }
+        let ex = &p.hx * &a.hw - &a.hx * &p.hw;
+        let ey = &p.hy * &a.hw - &a.hy * &p.hw;
+        let ed = &ex * &dx + &ey * &dy;
+        let ddw = &dd * &p.hw;
+        if strict && (!ed.is_positive() || &ed * &b.hw >= ddw) {
+            return None;
+        }
+        let x = &a.hx * &ddw + &ed * &dx;
+        let y = &a.hy * &ddw + &ed * &dy;
+        Point::from_homogeneous(x, y, &a.hw * &ddw)
     }
 
     /// Squared Euclidean distance, exactly.
@@ -228,6 +309,54 @@ mod tests {
             b = next;
         }
         BigRational::new(b, a)
+    }
+
+    fn q(n: i64, d: i64) -> BigRational {
+        BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn homogeneous_form_is_canonical_and_round_trips() {
+        let p = Point::from_homogeneous(6.into(), (-4).into(), (-8).into()).expect("w != 0");
+        assert_eq!(p, Point::new(q(-3, 4), q(1, 2)));
+        let (x, y, w) = p.homogeneous();
+        assert_eq!(
+            (x.clone(), y.clone(), w.clone()),
+            ((-3).into(), 2.into(), 4.into())
+        );
+        let z = Point::from_homogeneous(10.into(), 20.into(), 5.into()).expect("w != 0");
+        assert!(z.is_integral());
+        assert_eq!(z, Point::from_i64(2, 4));
+        assert!(Point::from_homogeneous(1.into(), 1.into(), 0.into()).is_none());
+        let m = Point::midpoint(&Point::new(q(1, 3), q(-1, 2)), &Point::from_i64(1, 1));
+        assert_eq!(m, Point::new(q(2, 3), q(1, 4)));
+        assert_eq!(m.homogeneous().2, &BigInt::from(12));
+    }
+
+    #[test]
+    fn feet_agree_with_the_rational_formula() {
+        let pts = [
+            Point::from_i64(0, 0),
+            Point::from_i64(7, 1),
+            Point::new(q(5, 3), q(-2, 7)),
+            Point::new(q(11, 2), q(13, 5)),
+            Point::from_i64(3, 3),
+        ];
+        for p in &pts {
+            for a in &pts {
+                for b in &pts {
+                    if a == b {
+                        continue;
+                    }
+                    let t = Point::projection_parameter(p, a, b).expect("a != b");
+                    let f = Point::lerp(a, b, &t);
+                    assert_eq!(Point::foot(p, a, b), Some(f.clone()));
+                    let inside = t > BigRational::zero() && t < BigRational::one();
+                    assert_eq!(Point::foot_inside_segment(p, a, b), inside.then_some(f));
+                }
+            }
+        }
+        assert_eq!(Point::foot(&pts[1], &pts[0], &pts[0]), None);
     }
 
     #[test]

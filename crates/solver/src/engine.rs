@@ -85,10 +85,50 @@ pub struct Engine {
     initial_obtuse: usize,
 }
 
+/// The winners' move cost: Steiner points, plus 2 per non-superseded and 1.1 per obtuse
+/// triangle.
+fn cost_from(steiner: usize, non_superseded: usize, obtuse: usize) -> f64 {
+    steiner as f64 + 2.0 * non_superseded as f64 + 1.1 * obtuse as f64
+}
+
 fn cost_of(cdt: &Cdt) -> f64 {
-    let obt = cdt.obtuse_triangles();
-    let ns = obt.iter().filter(|&&t| !superseded(cdt, t)).count();
-    cdt.steiner_count() as f64 + 2.0 * ns as f64 + 1.1 * obt.len() as f64
+    cost_from(
+        cdt.steiner_count(),
+        non_superseded_count(cdt),
+        cdt.obtuse_count(),
+    )
+}
+
+fn non_superseded_count(cdt: &Cdt) -> usize {
+    cdt.obtuse_iter().filter(|&t| !superseded(cdt, t)).count()
+}
+
+/// Non-superseded obtuse region triangles among `ts` (ids may be dead or out of range).
+fn non_superseded_among(cdt: &Cdt, ts: &[TriId]) -> usize {
+    ts.iter()
+        .filter(|&&t| {
+            cdt.is_triangle(t)
+                && cdt.in_region(t)
+                && cdt.obtuse_corner(t).is_some()
+                && !superseded(cdt, t)
+        })
+        .count()
+}
+
+/// The slots whose superseded status may differ from the state at `cp`: those written
+/// since, and the live neighbours of the live ones (an untouched triangle's neighbours are
+/// the same slots in both states).
+fn affected_since(cdt: &Cdt, cp: &nonobtuse_cdt::Checkpoint) -> Vec<TriId> {
+    let touched = cdt.touched_since(cp);
+    let mut out = touched.clone();
+    for &t in &touched {
+        if cdt.is_triangle(t) {
+            out.extend((0..3).filter_map(|i| cdt.neighbor(t, i)));
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 /// An obtuse triangle is superseded when a neighbour across one of the two edges at its
@@ -530,7 +570,10 @@ impl Engine {
 
     /// Inserts `p` on trial and returns the cost afterwards (None if the insertion fails or
     /// adds no point).
-    fn trial(&mut self, p: &Point, hint: TriId) -> Option<f64> {
+    ///
+    /// `base_ns` is the current state's non-superseded count: the trial recounts only the
+    /// triangles the insertion touched (a full recount per trial dominated large states).
+    fn trial(&mut self, p: &Point, hint: TriId, base_ns: usize) -> Option<f64> {
         let before = self.cdt.steiner_count();
         let scale = if self.cdt.is_triangle(hint) {
             self.longest_f64(hint)
@@ -539,18 +582,19 @@ impl Engine {
         };
         let cp = self.cdt.checkpoint();
         let ok = self.cdt.insert_from(p.clone(), hint).is_ok() && self.cdt.steiner_count() > before;
-        let c = if ok {
-            let crowd = self.crowding(p, &cp, scale);
-            Some(
-                cost_of(&self.cdt)
-                    + self.sliver_weight() * self.slivers_since(&cp) as f64
-                    + self.crowd_weight() * crowd,
-            )
-        } else {
-            None
-        };
+        if !ok {
+            self.cdt.rollback(cp);
+            return None;
+        }
+        let affected = affected_since(&self.cdt, &cp);
+        let ns_after = non_superseded_among(&self.cdt, &affected);
+        let (steiner, obtuse) = (self.cdt.steiner_count(), self.cdt.obtuse_count());
+        let charges = self.sliver_weight() * self.slivers_since(&cp) as f64
+            + self.crowd_weight() * self.crowding(p, &cp, scale);
         self.cdt.rollback(cp);
-        c
+        let ns_before = non_superseded_among(&self.cdt, &affected);
+        let ns = base_ns + ns_after - ns_before;
+        Some(cost_from(steiner, ns, obtuse) + charges)
     }
 
     /// Longest edge of triangle `t` (floats).
@@ -629,8 +673,9 @@ impl Engine {
             }
         }
         kids.truncate(LOOKAHEAD_CHILDREN);
+        let ns = non_superseded_count(&self.cdt);
         for (k, h) in &kids {
-            if let Some(c) = self.trial(k, *h) {
+            if let Some(c) = self.trial(k, *h, ns) {
                 best = best.min(c);
             }
         }
@@ -860,7 +905,8 @@ impl Engine {
     /// The best greedy insertion for one of `targets` (with a depth-2 lookahead),
     /// then a batch of further clearly improving moves for other targets.
     fn greedy_move(&mut self, targets: &[TriId]) {
-        let base = cost_of(&self.cdt);
+        let base_ns = non_superseded_count(&self.cdt);
+        let base = cost_from(self.cdt.steiner_count(), base_ns, self.cdt.obtuse_count());
         let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId)> = Vec::new();
         let mut order = 0usize;
         let mut seen: std::collections::BTreeSet<Point> = std::collections::BTreeSet::new();
@@ -877,7 +923,7 @@ impl Engine {
                 if bits > self.bit_cap || !seen.insert(p.clone()) {
                     continue;
                 }
-                if let Some(c) = self.trial(&p, t) {
+                if let Some(c) = self.trial(&p, t, base_ns) {
                     // Simpler coordinates win among near-equal moves (and keep later
                     // arithmetic fast).
                     let c = c + self.bit_weight() * bits as f64;
@@ -929,6 +975,7 @@ impl Engine {
         // Batch: other clearly improving moves for other targets, re-checked on the new
         // state (they were scored on the old one).
         let mut extra = 0;
+        let mut now_ns = non_superseded_count(&self.cdt);
         for (c, bits, _, p, qv, hint) in scored {
             if extra >= BATCH || self.phase != Phase::Construct {
                 break;
@@ -936,13 +983,14 @@ impl Engine {
             if c >= base - 0.5 || used.contains(&qv) {
                 continue;
             }
-            let now = cost_of(&self.cdt);
-            let Some(c2) = self.trial(&p, hint) else {
+            let now = cost_from(self.cdt.steiner_count(), now_ns, self.cdt.obtuse_count());
+            let Some(c2) = self.trial(&p, hint, now_ns) else {
                 continue;
             };
             if c2 + self.bit_weight() * (bits as f64) < now - 0.5 {
                 used.push(qv);
                 self.apply(p, qv);
+                now_ns = non_superseded_count(&self.cdt);
                 extra += 1;
             }
         }
@@ -1189,6 +1237,34 @@ mod tests {
             }
         }
         assert!(accepted > 0, "no kick was ever accepted");
+    }
+
+    #[test]
+    fn incremental_non_superseded_count_matches_a_full_recount() {
+        let inst = challenge("point-set_60_27bc003d");
+        let mut e = Engine::new(&inst, 2).unwrap();
+        for _ in 0..5 {
+            e.construct_step();
+        }
+        let base = non_superseded_count(&e.cdt);
+        let mut checked = 0;
+        for t in e.cdt.obtuse_triangles().into_iter().take(12) {
+            for p in e.candidates(t) {
+                let cp = e.cdt.checkpoint();
+                if e.cdt.insert_from(p, t).is_err() {
+                    e.cdt.rollback(cp);
+                    continue;
+                }
+                let full = non_superseded_count(&e.cdt);
+                let affected = affected_since(&e.cdt, &cp);
+                let after = non_superseded_among(&e.cdt, &affected);
+                e.cdt.rollback(cp);
+                let before = non_superseded_among(&e.cdt, &affected);
+                assert_eq!(base + after - before, full);
+                checked += 1;
+            }
+        }
+        assert!(checked >= 20, "only {checked} trial insertions");
     }
 
     #[test]

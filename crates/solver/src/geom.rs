@@ -7,8 +7,8 @@
 //! decide geometry.
 
 use nonobtuse_exact::{
-    AngleClass, BigRational, Orientation, Point, angle_at, number::simplest_in_closed, orient,
-    simplest_between,
+    AngleClass, BigInt, BigRational, Orientation, Point, angle_at, number::simplest_in_closed,
+    orient, simplest_between,
 };
 use num_traits::{Signed, Zero};
 
@@ -91,12 +91,7 @@ pub fn snap(x: f64, y: f64, r: f64) -> Option<Point> {
 
 /// The foot of `p` on the segment ab when it lies strictly inside the segment.
 pub fn foot_inside(p: &Point, a: &Point, b: &Point) -> Option<Point> {
-    let t = Point::projection_parameter(p, a, b)?;
-    if t.is_positive() && t < BigRational::from_integer(1.into()) {
-        Some(Point::lerp(a, b, &t))
-    } else {
-        None
-    }
+    Point::foot_inside_segment(p, a, b)
 }
 
 /// The exact circumcentre of a non-degenerate triangle.
@@ -180,64 +175,6 @@ fn dot(a: (f64, f64), b: (f64, f64)) -> f64 {
     a.0 * b.0 + a.1 * b.1
 }
 
-/// A line `n · x = c` with exact rational coefficients.
-struct Line {
-    nx: BigRational,
-    ny: BigRational,
-    c: BigRational,
-}
-
-/// The line through `p` perpendicular to `q - p` (a slab side of edge pq).
-fn perp_line(p: &Point, q: &Point) -> Line {
-    let nx = q.x() - p.x();
-    let ny = q.y() - p.y();
-    let c = &nx * p.x() + &ny * p.y();
-    Line { nx, ny, c }
-}
-
-impl Line {
-    /// The line through `at` perpendicular to `q - p`.
-    fn through_perp(at: &Point, p: &Point, q: &Point) -> Line {
-        let nx = q.x() - p.x();
-        let ny = q.y() - p.y();
-        let c = &nx * at.x() + &ny * at.y();
-        Line { nx, ny, c }
-    }
-}
-
-fn intersect(l1: &Line, l2: &Line) -> Option<Point> {
-    let det = &l1.nx * &l2.ny - &l1.ny * &l2.nx;
-    if det.is_zero() {
-        return None;
-    }
-    let x = (&l1.c * &l2.ny - &l1.ny * &l2.c) / &det;
-    let y = (&l1.nx * &l2.c - &l1.c * &l2.nx) / &det;
-    Some(Point::new(x, y))
-}
-
-/// The second intersection of the line through `p` with direction `d` and the circle with
-/// diameter `uv`, where `p` lies on that circle (so the second point is rational).
-fn second_on_circle(
-    p: &Point,
-    dx: &BigRational,
-    dy: &BigRational,
-    u: &Point,
-    v: &Point,
-) -> Option<Point> {
-    // x = p + s d; (x - u)·(x - v) = 0 with s = 0 a root: s = -((p-u)+(p-v))·d / |d|^2.
-    let d2 = dx * dx + dy * dy;
-    if d2.is_zero() {
-        return None;
-    }
-    let sx = (p.x() - u.x()) + (p.x() - v.x());
-    let sy = (p.y() - u.y()) + (p.y() - v.y());
-    let s = -(sx * dx + sy * dy) / d2;
-    if s.is_zero() {
-        return None;
-    }
-    Some(Point::new(p.x() + &s * dx, p.y() + &s * dy))
-}
-
 /// How a fan-centre candidate is constructed (exactly) from the polygon.
 #[derive(Clone, Copy)]
 pub(crate) enum Recipe {
@@ -249,6 +186,61 @@ pub(crate) enum Recipe {
     LineCircle(usize, usize, usize, usize),
     /// Foot of vertex `i` on the line of its two neighbours.
     Foot(usize),
+}
+
+/// Slab side `s` of the polygon as integers `(a, b, c)` of the line `a·x + b·y = c`: the
+/// line through the start (even `s`) or end (odd `s`) of edge `s / 2`, normal to the edge.
+fn slab_line(poly: &[Point], s: usize) -> (BigInt, BigInt, BigInt) {
+    let m = poly.len();
+    let e = s / 2;
+    let (p, q) = (&poly[e], &poly[(e + 1) % m]);
+    let at = if s.is_multiple_of(2) { p } else { q };
+    let ((px, py, pw), (qx, qy, qw)) = (p.homogeneous(), q.homogeneous());
+    let (ax, ay, aw) = at.homogeneous();
+    let nx = qx * pw - px * qw;
+    let ny = qy * pw - py * qw;
+    let c = &nx * ax + &ny * ay;
+    (nx * aw, ny * aw, c)
+}
+
+/// The exact point a recipe describes (homogeneous integer arithmetic, one reduction at
+/// the end); `None` when it degenerates.
+pub(crate) fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
+    let m = poly.len();
+    match r {
+        Recipe::Lines(i, j) => {
+            let (a1, b1, c1) = slab_line(poly, i);
+            let (a2, b2, c2) = slab_line(poly, j);
+            let det = &a1 * &b2 - &b1 * &a2;
+            let x = &c1 * &b2 - &b1 * &c2;
+            let y = &a1 * &c2 - &c1 * &a2;
+            Point::from_homogeneous(x, y, det)
+        }
+        Recipe::LineCircle(s, v, u, w) => {
+            // x = p + t·d on the circle with diameter uw, where p is on it too:
+            // t = −((p − u) + (p − w))·d / |d|², the other root being t = 0.
+            let (nx, ny, _) = slab_line(poly, s);
+            let (dx, dy) = (-ny, nx);
+            let dd = &dx * &dx + &dy * &dy;
+            let ((px, py, pw), (ux, uy, uw), (wx, wy, ww)) = (
+                poly[v].homogeneous(),
+                poly[u].homogeneous(),
+                poly[w].homogeneous(),
+            );
+            let uww = uw * ww;
+            let k = pw * &uww;
+            let gx = BigInt::from(2) * px * &uww - ux * pw * ww - wx * pw * uw;
+            let gy = BigInt::from(2) * py * &uww - uy * pw * ww - wy * pw * uw;
+            let gd = &gx * &dx + &gy * &dy;
+            if gd.is_zero() || dd.is_zero() {
+                return None;
+            }
+            let x = px * &uww * &dd - &gd * &dx;
+            let y = py * &uww * &dd - &gd * &dy;
+            Point::from_homogeneous(x, y, k * dd)
+        }
+        Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
+    }
 }
 
 fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
@@ -383,15 +375,6 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
             }
         }
     }
-    let exact_line = |s: usize| {
-        let e = s / 2;
-        let (p, q) = (&poly[e], &poly[(e + 1) % m]);
-        if s.is_multiple_of(2) {
-            perp_line(p, q)
-        } else {
-            Line::through_perp(q, p, q)
-        }
-    };
     for (rank, &(fv, k)) in scored.iter().take(keep).enumerate() {
         // A simple point next to the arrangement vertex (cheap, usually inside its cell).
         let (fx, fy) = recipes[k].1;
@@ -410,14 +393,7 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
             continue;
         }
         // The exact vertex (right angles where the cell degenerates), for the best two.
-        let x = match recipes[k].0 {
-            Recipe::Lines(i, j) => intersect(&exact_line(i), &exact_line(j)),
-            Recipe::LineCircle(s, v, u, w) => {
-                let l = exact_line(s);
-                second_on_circle(&poly[v], &(-l.ny.clone()), &l.nx, &poly[u], &poly[w])
-            }
-            Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
-        };
+        let x = build_recipe(poly, recipes[k].0);
         let Some(x) = x else {
             continue;
         };
@@ -572,6 +548,57 @@ mod tests {
         let f = foot_inside(&q, &a, &b).unwrap();
         assert_eq!(angle_at(&q, &f, &a), AngleClass::Right);
         assert!(foot_inside(&p(-3, 2), &a, &b).is_none());
+    }
+
+    /// Every recipe's exact point satisfies the equations that define it: on both slab
+    /// sides; on the slab side and the diametral circle (a right angle); on the neighbours'
+    /// line at a right angle.
+    #[test]
+    fn recipes_build_points_on_their_defining_curves() {
+        let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+        let poly = vec![
+            p(0, 0),
+            Point::new(q(17, 2), q(-1, 3)),
+            p(11, 6),
+            Point::new(q(9, 4), q(29, 5)),
+            p(-2, 3),
+        ];
+        let m = poly.len();
+        let pf: Vec<(f64, f64)> = poly.iter().map(|x| x.to_f64()).collect();
+        let dot =
+            |u: (BigRational, BigRational), v: (BigRational, BigRational)| u.0 * v.0 + u.1 * v.1;
+        let d = |a: &Point, b: &Point| (b.x() - a.x(), b.y() - a.y());
+        // Slab side s: through vertex at(s), normal to edge s / 2.
+        let on_side = |x: &Point, s: usize| {
+            let e = s / 2;
+            let at = if s.is_multiple_of(2) { e } else { (e + 1) % m };
+            dot(d(&poly[at], x), d(&poly[e], &poly[(e + 1) % m])).is_zero()
+        };
+        let mut built = 0;
+        for (r, approx) in center_recipes(&pf) {
+            let Some(x) = build_recipe(&poly, r) else {
+                continue;
+            };
+            built += 1;
+            let (fx, fy) = x.to_f64();
+            assert!(
+                (fx - approx.0).abs() + (fy - approx.1).abs() < 1e-6,
+                "float screen agrees"
+            );
+            match r {
+                Recipe::Lines(i, j) => assert!(on_side(&x, i) && on_side(&x, j)),
+                Recipe::LineCircle(s, _, u, w) => {
+                    assert!(on_side(&x, s));
+                    assert_eq!(angle_at(&poly[u], &x, &poly[w]), AngleClass::Right);
+                }
+                Recipe::Foot(i) => {
+                    let (a, b) = (&poly[(i + m - 1) % m], &poly[(i + 1) % m]);
+                    assert_eq!(orient(a, b, &x), Orientation::Collinear);
+                    assert!(dot(d(&x, &poly[i]), d(a, b)).is_zero());
+                }
+            }
+        }
+        assert!(built > 2 * m, "most recipes are non-degenerate: {built}");
     }
 
     #[test]

@@ -42,7 +42,9 @@ use num_traits::{One, Signed, Zero};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use crate::geom::{self, MAX_CANDIDATE_BITS, Recipe, fan_violations, foot_inside, strictly_inside};
+use crate::geom::{
+    self, MAX_CANDIDATE_BITS, build_recipe, fan_violations, foot_inside, strictly_inside,
+};
 
 /// Largest cluster removed by one destroy-and-repair move.
 const MAX_CLUSTER: usize = 10;
@@ -1405,52 +1407,6 @@ fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
         }
     }
     bad
-}
-
-/// Slab side `s` of the polygon as `(n, c)` with the line `n · x = c`.
-fn slab_line(poly: &[Point], s: usize) -> (BigRational, BigRational, BigRational) {
-    let m = poly.len();
-    let e = s / 2;
-    let (p, q) = (&poly[e], &poly[(e + 1) % m]);
-    let at = if s.is_multiple_of(2) { p } else { q };
-    let nx = q.x() - p.x();
-    let ny = q.y() - p.y();
-    let c = &nx * at.x() + &ny * at.y();
-    (nx, ny, c)
-}
-
-fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
-    let m = poly.len();
-    match r {
-        Recipe::Lines(i, j) => {
-            let (a1, b1, c1) = slab_line(poly, i);
-            let (a2, b2, c2) = slab_line(poly, j);
-            let det = &a1 * &b2 - &b1 * &a2;
-            if det.is_zero() {
-                return None;
-            }
-            let x = (&c1 * &b2 - &b1 * &c2) / &det;
-            let y = (&a1 * &c2 - &c1 * &a2) / &det;
-            Some(Point::new(x, y))
-        }
-        Recipe::LineCircle(s, v, u, w) => {
-            let (nx, ny, _) = slab_line(poly, s);
-            let (dx, dy) = (-ny, nx);
-            let p = &poly[v];
-            let d2 = &dx * &dx + &dy * &dy;
-            if d2.is_zero() {
-                return None;
-            }
-            let sx = (p.x() - poly[u].x()) + (p.x() - poly[w].x());
-            let sy = (p.y() - poly[u].y()) + (p.y() - poly[w].y());
-            let t = -(sx * &dx + sy * &dy) / d2;
-            if t.is_zero() {
-                return None;
-            }
-            Some(Point::new(p.x() + &t * &dx, p.y() + &t * &dy))
-        }
-        Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
-    }
 }
 
 /// Fan-centre candidates for the CCW polygon `poly` (algorithms.md §2.3), like
