@@ -7,6 +7,7 @@ use nonobtuse_model::{Instance, Solution};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
 
+use crate::cost::{cost_from, cost_of, non_superseded_count, superseded, trial_cost};
 use crate::geom::{
     self, MAX_CANDIDATE_BITS, circumcenter, foot_inside, inner_point, polygon_center_candidates,
     segment_candidates,
@@ -83,71 +84,6 @@ pub struct Engine {
     lepp: bool,
     /// Obtuse triangles in the CDT of the input.
     initial_obtuse: usize,
-}
-
-/// The winners' move cost: Steiner points, plus 2 per non-superseded and 1.1 per obtuse
-/// triangle.
-fn cost_from(steiner: usize, non_superseded: usize, obtuse: usize) -> f64 {
-    steiner as f64 + 2.0 * non_superseded as f64 + 1.1 * obtuse as f64
-}
-
-fn cost_of(cdt: &Cdt) -> f64 {
-    cost_from(
-        cdt.steiner_count(),
-        non_superseded_count(cdt),
-        cdt.obtuse_count(),
-    )
-}
-
-fn non_superseded_count(cdt: &Cdt) -> usize {
-    cdt.obtuse_iter().filter(|&t| !superseded(cdt, t)).count()
-}
-
-/// Non-superseded obtuse region triangles among `ts` (ids may be dead or out of range).
-fn non_superseded_among(cdt: &Cdt, ts: &[TriId]) -> usize {
-    ts.iter()
-        .filter(|&&t| {
-            cdt.is_triangle(t)
-                && cdt.in_region(t)
-                && cdt.obtuse_corner(t).is_some()
-                && !superseded(cdt, t)
-        })
-        .count()
-}
-
-/// The slots whose superseded status may differ from the state at `cp`: those written
-/// since, and the live neighbours of the live ones (an untouched triangle's neighbours are
-/// the same slots in both states).
-fn affected_since(cdt: &Cdt, cp: &nonobtuse_cdt::Checkpoint) -> Vec<TriId> {
-    let touched = cdt.touched_since(cp);
-    let mut out = touched.clone();
-    for &t in &touched {
-        if cdt.is_triangle(t) {
-            out.extend((0..3).filter_map(|i| cdt.neighbor(t, i)));
-        }
-    }
-    out.sort_unstable();
-    out.dedup();
-    out
-}
-
-/// An obtuse triangle is superseded when a neighbour across one of the two edges at its
-/// obtuse vertex is obtuse with its obtuse corner facing that shared edge (fixing the
-/// neighbour splits this one too).
-fn superseded(cdt: &Cdt, t: TriId) -> bool {
-    let Some(k) = cdt.obtuse_corner(t) else {
-        return false;
-    };
-    for e in [(k + 1) % 3, (k + 2) % 3] {
-        if let Some(n) = cdt.neighbor(t, e)
-            && cdt.in_region(n)
-            && let Some(c) = cdt.obtuse_corner(n)
-            && cdt.neighbor(n, c) == Some(t)
-        {
-            return true;
-        }
-    }
-    false
 }
 
 impl Engine {
@@ -586,15 +522,9 @@ impl Engine {
             self.cdt.rollback(cp);
             return None;
         }
-        let affected = affected_since(&self.cdt, &cp);
-        let ns_after = non_superseded_among(&self.cdt, &affected);
-        let (steiner, obtuse) = (self.cdt.steiner_count(), self.cdt.obtuse_count());
         let charges = self.sliver_weight() * self.slivers_since(&cp) as f64
             + self.crowd_weight() * self.crowding(p, &cp, scale);
-        self.cdt.rollback(cp);
-        let ns_before = non_superseded_among(&self.cdt, &affected);
-        let ns = base_ns + ns_after - ns_before;
-        Some(cost_from(steiner, ns, obtuse) + charges)
+        Some(trial_cost(&mut self.cdt, cp, base_ns) + charges)
     }
 
     /// Longest edge of triangle `t` (floats).
@@ -1240,7 +1170,7 @@ mod tests {
     }
 
     #[test]
-    fn incremental_non_superseded_count_matches_a_full_recount() {
+    fn trial_cost_matches_a_full_recount() {
         let inst = challenge("point-set_60_27bc003d");
         let mut e = Engine::new(&inst, 2).unwrap();
         for _ in 0..5 {
@@ -1255,12 +1185,8 @@ mod tests {
                     e.cdt.rollback(cp);
                     continue;
                 }
-                let full = non_superseded_count(&e.cdt);
-                let affected = affected_since(&e.cdt, &cp);
-                let after = non_superseded_among(&e.cdt, &affected);
-                e.cdt.rollback(cp);
-                let before = non_superseded_among(&e.cdt, &affected);
-                assert_eq!(base + after - before, full);
+                let full = cost_of(&e.cdt);
+                assert_eq!(trial_cost(&mut e.cdt, cp, base), full);
                 checked += 1;
             }
         }

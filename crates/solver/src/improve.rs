@@ -42,6 +42,7 @@ use num_traits::{One, Signed, Zero};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
+use crate::cost::{non_superseded_count, superseded, trial_cost};
 use crate::geom::{
     self, MAX_CANDIDATE_BITS, build_recipe, fan_violations, foot_inside, strictly_inside,
 };
@@ -443,6 +444,7 @@ impl Improver {
         // outside are dropped in floating point before they are built exactly.
         let need: &[Disk] = if budget == 1 { &disks } else { &[] };
         let hint = hole.first().copied();
+        let base_ns = non_superseded_count(cdt);
         let mut scored: Vec<(f64, u64, usize)> = Vec::new();
         let mut seen: Vec<Point> = Vec::new();
         // Stage 0: one point for the whole hole; stage 1: local candidates of a few obtuse
@@ -465,16 +467,17 @@ impl Improver {
                     continue;
                 }
                 let inner = cdt.checkpoint();
-                if insert_hint(cdt, p.clone(), hint) {
-                    if cdt.obtuse_count() == 0 {
-                        cdt.commit(inner);
-                        return true;
-                    }
-                    if budget > 1 {
-                        scored.push((cost(cdt), p.bit_size(), seen.len()));
-                    }
+                if !insert_hint(cdt, p.clone(), hint) {
+                    cdt.rollback(inner);
+                } else if cdt.obtuse_count() == 0 {
+                    cdt.commit(inner);
+                    return true;
+                } else if budget > 1 {
+                    let c = trial_cost(cdt, inner, base_ns);
+                    scored.push((c, p.bit_size(), seen.len()));
+                } else {
+                    cdt.rollback(inner);
                 }
-                cdt.rollback(inner);
                 seen.push(p);
             }
         }
@@ -574,12 +577,14 @@ impl Improver {
         cands.dedup_by(|a, b| a.0 == b.0);
         cands.truncate(MAX_REPAIR_TRIALS);
         let mut scored: Vec<(f64, usize)> = Vec::new();
+        let base_ns = non_superseded_count(cdt);
         for (i, (p, t)) in cands.iter().enumerate() {
             let inner = cdt.checkpoint();
             if insert_hint(cdt, p.clone(), Some(*t)) {
-                scored.push((cost(cdt), i));
+                scored.push((trial_cost(cdt, inner, base_ns), i));
+            } else {
+                cdt.rollback(inner);
             }
-            cdt.rollback(inner);
         }
         scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let order = self.tie_shuffled(&scored.iter().map(|s| s.0).collect::<Vec<_>>());
@@ -1006,37 +1011,6 @@ fn insert_hint(cdt: &mut Cdt, p: Point, hint: Option<TriId>) -> bool {
         _ => cdt.insert(p),
     };
     r.is_ok()
-}
-
-/// Construction cost without the Steiner term: `2·#non-superseded + 1.1·#obtuse`.
-fn cost(cdt: &Cdt) -> f64 {
-    let mut obt = 0usize;
-    let mut ns = 0usize;
-    for t in cdt.obtuse_iter() {
-        obt += 1;
-        if !superseded(cdt, t) {
-            ns += 1;
-        }
-    }
-    cdt.steiner_count() as f64 + 2.0 * ns as f64 + 1.1 * obt as f64
-}
-
-/// An obtuse triangle whose obtuse neighbour across an edge at its obtuse vertex faces the
-/// shared edge (fixing the neighbour splits this one too).
-fn superseded(cdt: &Cdt, t: TriId) -> bool {
-    let Some(k) = cdt.obtuse_corner(t) else {
-        return false;
-    };
-    for e in [(k + 1) % 3, (k + 2) % 3] {
-        if let Some(n) = cdt.neighbor(t, e)
-            && cdt.in_region(n)
-            && let Some(c) = cdt.obtuse_corner(n)
-            && cdt.neighbor(n, c) == Some(t)
-        {
-            return true;
-        }
-    }
-    false
 }
 
 /// Drops oversized candidates, sorts by bit size (stable, deterministic) and removes

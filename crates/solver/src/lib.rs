@@ -28,6 +28,7 @@
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
+mod cost;
 pub mod crossover;
 mod engine;
 pub mod geom;
