@@ -1250,7 +1250,10 @@ mod tests {
         e.cdt.check_invariants().unwrap();
         assert!(e.cdt.obtuse_count() <= obtuse);
         assert_eq!(e.cdt.steiner_count(), steiner - removed);
-        assert!(removed > 0, "greedy steps always leave some points that no longer help");
+        assert!(
+            removed > 0,
+            "greedy steps always leave some points that no longer help"
+        );
     }
 
     #[test]
