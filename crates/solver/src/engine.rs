@@ -38,7 +38,7 @@ const CROWD_WEIGHT: f64 = 0.3;
 const MAX_KICK: usize = 8;
 /// Triangles with a smaller angle than this (degrees) count as needles in the move cost.
 const SLIVER_DEG: f64 = 12.0;
-/// Cost per needle triangle a move creates.
+/// Cost per needle triangle a move creates (net of the needles it destroys).
 const SLIVER_WEIGHT: f64 = 0.7;
 /// Construction steps between prunes (removals of Steiner points that no longer help).
 /// Every 10 steps took 7 of 8 stalling instances to a non-obtuse state in 10 s, against 4
@@ -84,8 +84,9 @@ pub struct Engine {
     improver: Improver,
     /// Candidates with more bits than this are skipped (scaled with the input's size).
     bit_cap: u64,
-    /// Use the terminal-edge (LEPP) fallback when stalled. On only when the instance has
-    /// constraint segments: measured to help there and to hurt on plain point sets.
+    /// Use the terminal-edge (LEPP) fallback when stalled. Off on axis-parallel inputs
+    /// without constraints, where the grid candidates do better; with prunes it took the
+    /// last stalling point sets to non-obtuse states (without prunes it hurt them).
     lepp: bool,
     /// Obtuse triangles in the CDT of the input.
     initial_obtuse: usize,
@@ -141,7 +142,7 @@ impl Engine {
                 .max()
                 .unwrap_or(0)
                 .max(MAX_CANDIDATE_BITS),
-            lepp: !instance.constraints.is_empty(),
+            lepp: !instance.constraints.is_empty() || !is_axis_parallel(instance),
             initial_obtuse: cdt_initial_obtuse,
         };
         e.record_best();
@@ -527,9 +528,14 @@ impl Engine {
             self.cdt.rollback(cp);
             return None;
         }
-        let charges = self.sliver_weight() * self.slivers_since(&cp) as f64
-            + self.crowd_weight() * self.crowding(p, &cp, scale);
-        Some(trial_cost(&mut self.cdt, cp, base_ns) + charges)
+        // Needles are charged net (made minus destroyed): splitting the long fans of a
+        // point set's initial CDT into shorter needles is progress, not damage.
+        let touched = self.cdt.touched_since(&cp);
+        let needles_after = self.needles_among(&touched) as f64;
+        let crowd = self.crowd_weight() * self.crowding(p, &cp, scale);
+        let cost = trial_cost(&mut self.cdt, cp, base_ns);
+        let needles = needles_after - self.needles_among(&touched) as f64;
+        Some(cost + self.sliver_weight() * needles + crowd)
     }
 
     /// Longest edge of triangle `t` (floats).
@@ -567,16 +573,14 @@ impl Engine {
         }
     }
 
-    /// Region triangles created since `cp` with a smallest angle under [`SLIVER_DEG`]
+    /// Live region triangles among `ts` with a smallest angle under [`SLIVER_DEG`]
     /// (floats: a heuristic only). Needles are legal but hard to fix later: the winners'
     /// "largest empty circle" preference avoids them too.
-    fn slivers_since(&self, cp: &nonobtuse_cdt::Checkpoint) -> usize {
+    fn needles_among(&self, ts: &[TriId]) -> usize {
         let cos_limit = SLIVER_DEG.to_radians().cos();
-        self.cdt
-            .created_since(cp)
-            .into_iter()
-            .filter(|&t| self.cdt.in_region(t))
-            .filter(|&t| {
+        ts.iter()
+            .filter(|&&t| self.cdt.is_triangle(t) && self.cdt.in_region(t))
+            .filter(|&&t| {
                 let [a, b, c] = self.cdt.triangle(t).map(|v| self.cdt.point(v).to_f64());
                 [(a, b, c), (b, c, a), (c, a, b)].iter().any(|&(p, q, r)| {
                     let u = (q.0 - p.0, q.1 - p.1);
@@ -750,7 +754,7 @@ impl Engine {
         if since_best > stall / 3 && self.construct_steps % 3 == 1 && self.kick() {
             return;
         }
-        if self.construct_steps.is_multiple_of(PRUNE_EVERY) && self.prune() > 0 {
+        if !self.axis && self.construct_steps.is_multiple_of(PRUNE_EVERY) && self.prune() > 0 {
             return;
         }
         let targets = self.targets();
@@ -982,7 +986,7 @@ impl Engine {
         self.cdt.obtuse_count() <= LOOKAHEAD_FROM.max(self.initial_obtuse / 4)
     }
 
-    /// Cost per needle triangle created, in this attempt.
+    /// Cost per needle triangle created (net), in this attempt.
     /// Off on axis-parallel inputs: the grid method's thin rectangles split into needles
     /// that are right-angled and final.
     fn sliver_weight(&self) -> f64 {
@@ -1263,10 +1267,10 @@ mod tests {
         let mut e = Engine::new(&inst(&[(0, 0), (100, 0), (0, 100)], &[0, 1, 2]), 0).unwrap();
         let cp = e.cdt.checkpoint();
         e.cdt.insert(Point::from_i64(49, 50)).unwrap();
-        assert_eq!(e.slivers_since(&cp), 1);
+        assert_eq!(e.needles_among(&e.cdt.created_since(&cp)), 1);
         e.cdt.rollback(cp);
         let cp = e.cdt.checkpoint();
         e.cdt.insert(Point::from_i64(30, 30)).unwrap();
-        assert_eq!(e.slivers_since(&cp), 0);
+        assert_eq!(e.needles_among(&e.cdt.created_since(&cp)), 0);
     }
 }
