@@ -66,7 +66,11 @@ fn main() {
             }
         }
         if let Some(prefix) = &svg {
-            std::fs::write(format!("{prefix}{}.svg", inst.uid), to_svg(&s.snapshot())).unwrap();
+            let path = std::path::PathBuf::from(format!("{prefix}{}.svg", inst.uid));
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir).unwrap();
+            }
+            std::fs::write(&path, to_svg(&s.snapshot())).unwrap();
         }
         let p = s.progress();
         let sol = s.best_solution().unwrap();
