@@ -754,7 +754,11 @@ impl Engine {
         if since_best > stall / 3 && self.construct_steps % 3 == 1 && self.kick() {
             return;
         }
-        if !self.axis && self.construct_steps.is_multiple_of(PRUNE_EVERY) && self.prune() > 0 {
+        // On axis-parallel inputs only once stalled: grid points that look redundant now
+        // are often needed later (pruning them always cost 5 points on the 13 ortho
+        // instances).
+        let prune_now = !self.axis || since_best > stall / 3;
+        if prune_now && self.construct_steps.is_multiple_of(PRUNE_EVERY) && self.prune() > 0 {
             return;
         }
         let targets = self.targets();
