@@ -45,6 +45,12 @@ impl Point {
         let hw = x.denom().lcm(y.denom());
         let hx = x.numer() * (&hw / x.denom());
         let hy = y.numer() * (&hw / y.denom());
+        Point::from_parts(x, y, hx, hy, hw)
+    }
+
+    /// Assembles a point from its reduced coordinates and canonical homogeneous form,
+    /// filling in the caches the predicates use.
+    fn from_parts(x: BigRational, y: BigRational, hx: BigInt, hy: BigInt, hw: BigInt) -> Point {
         let (fx, okx) = approx_of(&x);
         let (fy, oky) = approx_of(&y);
         let small = if hw.is_one() {
@@ -93,28 +99,7 @@ impl Point {
         } else {
             (x / &g, y / &g, w / &g)
         };
-        let (fx, okx) = approx_of(&rx);
-        let (fy, oky) = approx_of(&ry);
-        let small = if hw.is_one() {
-            match (hx.to_i64(), hy.to_i64()) {
-                (Some(a), Some(b)) if a.abs() < SMALL_LIMIT && b.abs() < SMALL_LIMIT => {
-                    Some([a, b])
-                }
-                _ => None,
-            }
-        } else {
-            None
-        };
-        Some(Point {
-            x: rx,
-            y: ry,
-            hx,
-            hy,
-            hw,
-            approx: [fx, fy],
-            filter_ok: okx && oky,
-            small,
-        })
+        Some(Point::from_parts(rx, ry, hx, hy, hw))
     }
 
     /// The homogeneous form `(X, Y, W)`: `x = X / W`, `y = Y / W`, `W > 0`, gcd 1.
