@@ -146,7 +146,7 @@ fn broken_or_foreign_from_file_is_a_clear_error_and_writes_nothing() {
         "-o",
         s(&other),
         "--steps",
-        "50",
+        "500",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let out = nonobtuse(&["solve", s(&inst), "--from", s(&other), "-o", s(&target)]);
