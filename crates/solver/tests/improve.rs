@@ -71,20 +71,8 @@ fn make_wasteful(cdt: &mut Cdt, max_extra: usize) -> usize {
 
 fn assert_verified(instance: &Instance, cdt: &Cdt) {
     let sol = solution_from_cdt(cdt, &instance.uid);
-    let report = nonobtuse_verify::verify(instance, &sol);
-    assert!(
-        report.non_obtuse(),
-        "{}: valid={} obtuse={} errors={:?}",
-        instance.uid,
-        report.valid,
-        report.obtuse_triangles,
-        report
-            .errors
-            .iter()
-            .map(|e| e.message.clone())
-            .collect::<Vec<_>>()
-    );
-    assert_eq!(report.steiner_points, cdt.steiner_count());
+    common::assert_non_obtuse(instance, &sol);
+    assert_eq!(sol.steiner.len(), cdt.steiner_count());
 }
 
 /// Runs `steps` steps, checking the invariants after each; returns the number of accepted
