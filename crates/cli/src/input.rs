@@ -73,7 +73,20 @@ fn load<T>(
 ) -> Vec<Loaded<T>> {
     let mut out = Vec::new();
     for path in paths {
-        for file in gather(path, kind) {
+        let files = gather(path, kind);
+        if files.is_empty() {
+            // A folder or zip without a single matching file: say so rather than run on
+            // nothing (file names must end in the suffix).
+            out.push((
+                path.display().to_string(),
+                Err(format!(
+                    "no *{} files found (folders and zips are searched recursively; \
+                     hidden folders are skipped)",
+                    kind.suffix()
+                )),
+            ));
+        }
+        for file in files {
             let item = file.text.and_then(|t| parse(&t));
             out.push((file.source, item));
         }
@@ -229,6 +242,28 @@ mod tests {
         assert!(Kind::Solution.matches("dir/X.Solution.JSON"));
         assert!(!Kind::Solution.matches("x.instance.json"));
         assert!(is_hidden("__MACOSX") && is_hidden(".git") && !is_hidden("sub"));
+    }
+
+    #[test]
+    fn folder_without_matching_files_is_an_error_entry() {
+        let dir =
+            std::env::temp_dir().join(format!("nonobtuse-no-instances-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A JSON file whose name lacks the suffix is not picked up.
+        std::fs::write(dir.join("points.json"), "{}").unwrap();
+        let got = load_instances(std::slice::from_ref(&dir));
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(got.len(), 1);
+        assert_eq!(got[0].0, dir.display().to_string());
+        assert!(
+            got[0]
+                .1
+                .as_ref()
+                .unwrap_err()
+                .contains("no *.instance.json files"),
+            "{:?}",
+            got[0].1.as_ref().err()
+        );
     }
 
     #[test]

@@ -240,14 +240,9 @@ pub(crate) fn load_starts(path: &Path) -> Result<Starts, String> {
             Err(e) => errors.push(format!("--from {source}: {e}")),
         }
     }
+    // A folder or zip without solution files is an error entry too (see `input::load`).
     if !errors.is_empty() {
         return Err(errors.join("\n"));
-    }
-    if out.is_empty() {
-        return Err(format!(
-            "--from {}: no solution files found (folders and zips are searched for *.solution.json)",
-            path.display()
-        ));
     }
     Ok(out)
 }
