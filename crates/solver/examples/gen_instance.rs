@@ -1,7 +1,19 @@
 //! Synthetic instance generator for scaling tests.
 //!
 //! `cargo run --release -p nonobtuse-solver --example gen_instance -- KIND N SEED > file.json`
-//! KIND: point-set | ortho | simple-polygon | exterior. Output is validated before printing.
+//!
+//! KIND, shaped like the challenge types (uniform random points in a square; polygons are
+//! untangled random tours, as the official generators make them):
+//! - `point-set`: points and their convex hull;
+//! - `ortho`: an axis-parallel histogram polygon;
+//! - `simple-polygon`: a random simple polygon through all points;
+//! - `exterior`: that polygon as constraints inside the convex hull;
+//! - `exterior-20`: the same with a fifth of the polygon edges deleted.
+//!
+//! Stress kinds, harder than any challenge type: `star` and `star-exterior` use a star-shaped
+//! polygon whose vertices have random radii, so its spikes get thinner as N grows.
+//!
+//! Output is validated before printing.
 
 use nonobtuse_exact::{Orientation, Point, orient};
 use nonobtuse_model::{Instance, instance_to_json, validate_instance};
@@ -70,17 +82,85 @@ fn star(rng: &mut Pcg64, n: usize, cx: i64, cy: i64, rmin: f64, rmax: f64) -> Ve
         .collect()
 }
 
+/// `n` distinct uniform random points in `[0, scale)²`.
+fn random_points(rng: &mut Pcg64, n: usize, scale: u64) -> Vec<(i64, i64)> {
+    let mut pts: Vec<(i64, i64)> = (0..n)
+        .map(|_| (below(rng, scale), below(rng, scale)))
+        .collect();
+    distinct(&mut pts);
+    pts
+}
+
+/// Whether the closed segments `pq` and `rs` meet (properly or by touching).
+fn segments_meet(p: (i64, i64), q: (i64, i64), r: (i64, i64), s: (i64, i64)) -> bool {
+    let o = |a: (i64, i64), b: (i64, i64), c: (i64, i64)| {
+        ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)).signum()
+    };
+    let on = |a: (i64, i64), b: (i64, i64), c: (i64, i64)| {
+        o(a, b, c) == 0 && c.0 >= a.0.min(b.0) && c.0 <= a.0.max(b.0) && c.1 >= a.1.min(b.1) && c.1 <= a.1.max(b.1)
+    };
+    let (d1, d2, d3, d4) = (o(p, q, r), o(p, q, s), o(r, s, p), o(r, s, q));
+    (d1 * d2 < 0 && d3 * d4 < 0) || on(p, q, r) || on(p, q, s) || on(r, s, p) || on(r, s, q)
+}
+
+/// A random tour through all points made simple by 2-opt moves: while two tour edges meet,
+/// reverse the path between them (each move on a proper crossing shortens the tour; the pass
+/// cap stops rare collinear cycles, and validation then rejects the result).
+fn untangled_tour(pts: &[(i64, i64)], rng: &mut Pcg64) -> Vec<usize> {
+    let n = pts.len();
+    // A greedy nearest-neighbour tour from a random start: few crossings to untangle.
+    let mut left: Vec<usize> = (0..n).collect();
+    let mut tour = vec![left.swap_remove(below(rng, n as u64) as usize)];
+    while !left.is_empty() {
+        let last = pts[*tour.last().unwrap()];
+        let d = |i: usize| (pts[i].0 - last.0).pow(2) + (pts[i].1 - last.1).pow(2);
+        let k = (0..left.len()).min_by_key(|&k| (d(left[k]), left[k])).unwrap();
+        tour.push(left.swap_remove(k));
+    }
+    for _pass in 0..10 * n {
+        let mut moved = false;
+        for i in 0..n {
+            for j in i + 2..n {
+                if i == 0 && j == n - 1 {
+                    continue;
+                }
+                let (a, b) = (pts[tour[i]], pts[tour[i + 1]]);
+                let (c, d) = (pts[tour[j]], pts[tour[(j + 1) % n]]);
+                if segments_meet(a, b, c, d) {
+                    tour[i + 1..=j].reverse();
+                    moved = true;
+                }
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    tour
+}
+
+/// The cycle `tour` oriented counter-clockwise.
+fn ccw(mut tour: Vec<usize>, pts: &[(i64, i64)]) -> Vec<usize> {
+    let area2: i128 = (0..tour.len())
+        .map(|i| {
+            let (p, q) = (pts[tour[i]], pts[tour[(i + 1) % tour.len()]]);
+            p.0 as i128 * q.1 as i128 - q.0 as i128 * p.1 as i128
+        })
+        .sum();
+    if area2 < 0 {
+        tour.reverse();
+    }
+    tour
+}
+
 /// Points, boundary cycle and constraints before conversion.
 type Raw = (Vec<(i64, i64)>, Vec<usize>, Vec<[usize; 2]>);
 
-fn generate(kind: &str, n: usize, rng: &mut Pcg64) -> Instance {
+fn generate(kind: &str, n: usize, seed: u64, rng: &mut Pcg64) -> Instance {
     let scale = 10 * n as u64 + 100;
     let (pts, boundary, constraints): Raw = match kind {
         "point-set" => {
-            let mut pts: Vec<(i64, i64)> = (0..n)
-                .map(|_| (below(rng, scale), below(rng, scale)))
-                .collect();
-            distinct(&mut pts);
+            let pts = random_points(rng, n, scale);
             let b = hull(&pts);
             (pts, b, vec![])
         }
@@ -110,13 +190,37 @@ fn generate(kind: &str, n: usize, rng: &mut Pcg64) -> Instance {
             (pts, b, vec![])
         }
         "simple-polygon" => {
+            let pts = random_points(rng, n, scale);
+            let tour = ccw(untangled_tour(&pts, rng), &pts);
+            (pts, tour, vec![])
+        }
+        "exterior" | "exterior-20" => {
+            let pts = random_points(rng, n, scale);
+            let tour = untangled_tour(&pts, rng);
+            let b = hull(&pts);
+            let on_hull: std::collections::BTreeSet<(usize, usize)> = (0..b.len())
+                .map(|i| {
+                    let (u, v) = (b[i], b[(i + 1) % b.len()]);
+                    (u.min(v), u.max(v))
+                })
+                .collect();
+            let mut cons: Vec<[usize; 2]> = (0..tour.len())
+                .map(|i| [tour[i], tour[(i + 1) % tour.len()]])
+                .filter(|&[u, v]| !on_hull.contains(&(u.min(v), u.max(v))))
+                .collect();
+            if kind == "exterior-20" {
+                cons.retain(|_| below(rng, 5) != 0);
+            }
+            (pts, b, cons)
+        }
+        "star" => {
             let r = scale as f64;
             let mut pts = star(rng, n, 0, 0, 0.3 * r, r);
             distinct(&mut pts);
             let b = (0..pts.len()).collect();
             (pts, b, vec![])
         }
-        "exterior" => {
+        "star-exterior" => {
             let r = scale as f64;
             let outer = (n / 5).max(4);
             let mut pts = star(rng, outer, 0, 0, 0.95 * r, r);
@@ -134,7 +238,7 @@ fn generate(kind: &str, n: usize, rng: &mut Pcg64) -> Instance {
         other => panic!("unknown kind {other}"),
     };
     Instance {
-        uid: format!("synthetic-{kind}_{n}"),
+        uid: format!("synthetic-{kind}_{n}_{seed:08x}"),
         points: pts.iter().map(|&(x, y)| Point::from_i64(x, y)).collect(),
         boundary,
         constraints,
@@ -153,7 +257,7 @@ fn main() {
     let seed: u64 = args.get(3).map(|s| s.parse().expect("SEED")).unwrap_or(0);
     let mut rng = Pcg64::seed_from_u64(seed);
     for _ in 0..100 {
-        let inst = generate(kind, n, &mut rng);
+        let inst = generate(kind, n, seed, &mut rng);
         if validate_instance(&inst).is_ok() {
             println!("{}", instance_to_json(&inst));
             return;
