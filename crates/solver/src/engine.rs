@@ -1,7 +1,7 @@
 //! The search engine: greedy construction (Phase A) and point removal (Phase B) on an exact
 //! CDT, one deterministic step at a time.
 
-use nonobtuse_cdt::{Cdt, TriId, VertexId};
+use nonobtuse_cdt::{Cdt, TriId, VertexId, point_hash};
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 use rand_core::{RngCore, SeedableRng};
@@ -90,6 +90,10 @@ pub struct Engine {
     lepp: bool,
     /// Obtuse triangles in the CDT of the input.
     initial_obtuse: usize,
+    /// Per vertex id: the [`Engine::star_signature`] at which a prune last failed to remove
+    /// it (0: none). Removal only depends on the star, so an unchanged star is skipped: on
+    /// large states most Steiner points are far from recent moves.
+    prune_failed: Vec<u64>,
 }
 
 impl Engine {
@@ -144,6 +148,7 @@ impl Engine {
                 .max(MAX_CANDIDATE_BITS),
             lepp: !instance.constraints.is_empty() || !is_axis_parallel(instance),
             initial_obtuse: cdt_initial_obtuse,
+            prune_failed: Vec::new(),
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -782,6 +787,11 @@ impl Engine {
             if !self.cdt.is_vertex(v) {
                 continue;
             }
+            let sig = self.star_signature(v);
+            let slot = v as usize;
+            if self.prune_failed.get(slot) == Some(&sig) {
+                continue;
+            }
             let before = self.cdt.obtuse_count();
             let cp = self.cdt.checkpoint();
             if self.cdt.remove(v).is_ok() && self.cdt.obtuse_count() <= before {
@@ -789,12 +799,48 @@ impl Engine {
                 removed += 1;
             } else {
                 self.cdt.rollback(cp);
+                if self.prune_failed.len() <= slot {
+                    self.prune_failed.resize(slot + 1, 0);
+                }
+                self.prune_failed[slot] = sig;
             }
         }
         if removed > 0 {
             self.record_best();
         }
         removed
+    }
+
+    /// A hash of what a removal of `v` depends on: its point, and around it each star
+    /// triangle's vertices, constrained edges and region flag, plus the far vertex across
+    /// each link edge (where re-legalisation starts). Neighbours go by id (cheap; an id
+    /// reused for another point can at worst skip one removal until the star changes).
+    /// Never 0.
+    fn star_signature(&self, v: VertexId) -> u64 {
+        let mix = |h: u64, x: u64| {
+            let z = (h ^ x).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+            z ^ (z >> 29)
+        };
+        // Per-triangle hashes are summed: the star's starting triangle may change.
+        let mut sum = point_hash(self.cdt.point(v));
+        for t in self.cdt.vertex_triangles(v) {
+            let tri = self.cdt.triangle(t);
+            let k = tri.iter().position(|&w| w == v).unwrap_or(0) as u8;
+            let mut h = 0;
+            for j in 0..3u8 {
+                let e = (k + j) % 3;
+                h = mix(h, tri[e as usize] as u64);
+                h = mix(h, self.cdt.is_constrained(t, e) as u64);
+            }
+            h = mix(h, self.cdt.in_region(t) as u64);
+            if let Some(o) = self.cdt.neighbor(t, k)
+                && let Some(m) = self.cdt.mirror_edge(t, k)
+            {
+                h = mix(h, self.cdt.triangle(o)[m as usize] as u64);
+            }
+            sum = sum.wrapping_add(h);
+        }
+        sum.max(1)
     }
 
     /// Destroy and repair around a random obtuse triangle (a kick out of a stalled state,
@@ -1262,6 +1308,40 @@ mod tests {
             removed > 0,
             "greedy steps always leave some points that no longer help"
         );
+    }
+
+    #[test]
+    fn prunes_skip_only_points_whose_removal_still_fails() {
+        let inst = challenge("point-set_60_27bc003d");
+        let mut e = Engine::new(&inst, 5).unwrap();
+        let mut checked = 0;
+        for round in 0..6 {
+            for _ in 0..15 {
+                let targets = e.targets();
+                if targets.is_empty() {
+                    break;
+                }
+                e.greedy_move(&targets);
+            }
+            e.prune();
+            // Every point the next prune would skip really stays: removing it fails or adds
+            // an obtuse triangle.
+            for v in e.cdt.steiner_vertices() {
+                if e.prune_failed.get(v as usize) != Some(&e.star_signature(v)) {
+                    continue;
+                }
+                let before = e.cdt.obtuse_count();
+                let cp = e.cdt.checkpoint();
+                let removable = e.cdt.remove(v).is_ok() && e.cdt.obtuse_count() <= before;
+                e.cdt.rollback(cp);
+                assert!(
+                    !removable,
+                    "round {round}: vertex {v} was skipped but removable"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 0, "some points were skipped");
     }
 
     #[test]
