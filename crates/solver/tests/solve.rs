@@ -205,3 +205,75 @@ fn session_warm_start_rejects_a_foreign_solution() {
         .to_string();
     assert!(err.contains("someone-else"), "{err}");
 }
+
+#[test]
+fn a_thousand_point_set_makes_steady_progress() {
+    // Nothing may assume n <= 250: 1,000 uniform random points (like the challenge point
+    // sets, four times larger) lose most of their obtuse triangles in a few hundred steps.
+    use rand_core::{RngCore, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+    let mut seen = std::collections::BTreeSet::new();
+    let mut pts: Vec<(i64, i64)> = Vec::new();
+    while pts.len() < 1000 {
+        let p = (
+            (rng.next_u64() % 10_000) as i64,
+            (rng.next_u64() % 10_000) as i64,
+        );
+        if seen.insert(p) {
+            pts.push(p);
+        }
+    }
+    // The convex hull as boundary (monotone chain).
+    let mut idx: Vec<usize> = (0..pts.len()).collect();
+    idx.sort_by_key(|&i| pts[i]);
+    let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<usize> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let order: Vec<usize> = if pass == 0 {
+            idx.clone()
+        } else {
+            idx.iter().rev().copied().collect()
+        };
+        for i in order {
+            while hull.len() >= start + 2
+                && cross(pts[hull[hull.len() - 2]], pts[hull[hull.len() - 1]], pts[i]) <= 0
+            {
+                hull.pop();
+            }
+            hull.push(i);
+        }
+        hull.pop();
+    }
+    let instance = inst("random-1000", &pts, &hull, &[]);
+    let options = SolverOptions {
+        seed: 0,
+        time_limit_ms: f64::INFINITY,
+        max_steps: Some(300),
+    };
+    let mut s = Session::new(&instance, options).unwrap();
+    let initial = s.progress().obtuse;
+    assert!(
+        initial > 500,
+        "a random point set starts with many obtuse triangles"
+    );
+    let p = s.step_units(300);
+    assert!(
+        p.obtuse * 2 < initial,
+        "300 steps left {} of {initial} obtuse triangles",
+        p.obtuse
+    );
+    // The best (still infeasible) state is one the independent verifier accepts as a valid
+    // triangulation, with no more obtuse triangles than the current state.
+    let sol = s.best_solution().expect("a best state");
+    let report = nonobtuse_verify::verify(&instance, &sol);
+    assert!(
+        report.valid,
+        "{:?}",
+        report.errors.first().map(|e| &e.message)
+    );
+    assert!(report.obtuse_triangles <= p.obtuse);
+    assert_eq!(report.steiner_points, sol.steiner.len());
+}
