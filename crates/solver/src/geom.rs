@@ -243,7 +243,22 @@ pub(crate) fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
     }
 }
 
-fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
+/// Fan-condition violations of `x` over `poly` in floating point with a relative slack
+/// `tol`: an edge passes if `x` is left of it by more than the slack and within the slack of
+/// its slab and outside its diametral disk.
+pub(crate) fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
+    violations_with(x, poly, tol, tol)
+}
+
+/// Edges that clearly fail the fan conditions at `x` (each test gets the slack `tol`):
+/// a lower bound on the exact count, to drop candidates before building them exactly.
+pub(crate) fn clear_violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
+    violations_with(x, poly, -tol, tol)
+}
+
+/// The fan test with the orientation threshold `cross_tol` and slack `dot_tol` (relative to
+/// the squared edge length).
+fn violations_with(x: (f64, f64), poly: &[(f64, f64)], cross_tol: f64, dot_tol: f64) -> usize {
     let m = poly.len();
     let mut bad = 0;
     for i in 0..m {
@@ -251,12 +266,12 @@ fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
         let q = poly[(i + 1) % m];
         let e = sub(q, p);
         let l2 = dot(e, e);
-        let t = tol * l2;
+        let (tc, td) = (cross_tol * l2, dot_tol * l2);
         let cross = e.0 * (x.1 - p.1) - e.1 * (x.0 - p.0);
-        let ok = cross > t
-            && dot(sub(x, p), e) >= -t
-            && dot(sub(x, q), (-e.0, -e.1)) >= -t
-            && dot(sub(p, x), sub(q, x)) >= -t;
+        let ok = cross > tc
+            && dot(sub(x, p), e) >= -td
+            && dot(sub(x, q), (-e.0, -e.1)) >= -td
+            && dot(sub(p, x), sub(q, x)) >= -td;
         if !ok {
             bad += 1;
         }
@@ -531,6 +546,26 @@ mod tests {
 
     fn p(x: i64, y: i64) -> Point {
         Point::from_i64(x, y)
+    }
+
+    #[test]
+    fn clear_float_violations_never_exceed_the_exact_count() {
+        // The float pre-filter may only drop candidates that the exact test would reject:
+        // on a lattice around a hexagon, including points on slab lines and diametral
+        // circles (exact right angles), it never counts more violations than exact.
+        let poly = [p(0, 0), p(8, 0), p(12, 6), p(8, 12), p(0, 12), p(-4, 6)];
+        let pf: Vec<(f64, f64)> = poly.iter().map(|q| q.to_f64()).collect();
+        let mut fewer = 0;
+        for x in -8..=16 {
+            for y in -4..=16 {
+                let exact = fan_violations(&p(x, y), &poly);
+                let clear = clear_violations_f64((x as f64, y as f64), &pf, 1e-9);
+                assert!(clear <= exact, "({x}, {y}): float {clear} > exact {exact}");
+                fewer += usize::from(clear < exact);
+            }
+        }
+        // Borderline points (on a slab line or diametral circle) fail exactly, not clearly.
+        assert!(fewer > 0);
     }
 
     #[test]

@@ -38,7 +38,7 @@
 use nonobtuse_cdt::{Cdt, Location, TriId, VertexId};
 use nonobtuse_exact::{BigRational, Point, SegmentPosition, on_segment};
 use nonobtuse_model::{Instance, Solution};
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Signed};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -1297,10 +1297,9 @@ fn simplest_f64(lo: f64, hi: f64, depth: u32) -> Option<(i128, i128)> {
     Some((num, p))
 }
 
-/// A simple rational within about `r` of `v` (floating-point search, so the bound is only
-/// approximate; the result is exact and is checked by whoever uses it). Much cheaper than
-/// the exact search over the float's full binary expansion.
-pub fn fast_simple_near(v: f64, r: f64) -> Option<BigRational> {
+/// The simple rational near `v` that [`fast_simple_near`] builds, as numerator and
+/// denominator (`None` inside: no simple one found, the caller falls back to `v` itself).
+fn fast_simple_parts(v: f64, r: f64) -> Option<Option<(i128, i128)>> {
     if !v.is_finite() || !r.is_finite() || r <= 0.0 {
         return None;
     }
@@ -1308,22 +1307,49 @@ pub fn fast_simple_near(v: f64, r: f64) -> Option<BigRational> {
     let (neg, lo, hi) = if hi < 0.0 {
         (true, -hi, -lo)
     } else if lo <= 0.0 {
-        return Some(BigRational::zero());
+        return Some(Some((0, 1)));
     } else {
         (false, lo, hi)
     };
-    match simplest_f64(lo, hi, 0) {
-        Some((p, q)) if q != 0 => {
-            let x = BigRational::new(p.into(), q.into());
-            Some(if neg { -x } else { x })
-        }
-        _ => BigRational::from_float(v),
+    Some(match simplest_f64(lo, hi, 0) {
+        Some((p, q)) if q != 0 => Some((if neg { -p } else { p }, q)),
+        _ => None,
+    })
+}
+
+/// A simple rational within about `r` of `v` (floating-point search, so the bound is only
+/// approximate; the result is exact and is checked by whoever uses it). Much cheaper than
+/// the exact search over the float's full binary expansion.
+pub fn fast_simple_near(v: f64, r: f64) -> Option<BigRational> {
+    match fast_simple_parts(v, r)? {
+        Some((p, q)) => Some(BigRational::new(p.into(), q.into())),
+        None => BigRational::from_float(v),
     }
+}
+
+/// [`fast_simple_near`] in floating point, to test a snap before building it exactly.
+fn fast_simple_f64(v: f64, r: f64) -> Option<f64> {
+    Some(match fast_simple_parts(v, r)? {
+        Some((p, q)) => p as f64 / q as f64,
+        None => v,
+    })
 }
 
 /// The simple point in the box of half-width `r` around `(x, y)` (see [`fast_simple_near`]).
 pub fn fast_snap(x: f64, y: f64, r: f64) -> Option<Point> {
     Some(Point::new(fast_simple_near(x, r)?, fast_simple_near(y, r)?))
+}
+
+/// [`fast_snap`] built exactly only if floating point does not already show more than
+/// `max_violations` fan violations over `pf` (lenient, so that borderline snaps such as
+/// exact right angles still reach the exact test). Most snaps of a failing hole fail here,
+/// without the big-rational work.
+fn fast_snap_if(x: f64, y: f64, r: f64, pf: &[(f64, f64)], max_violations: usize) -> Option<Point> {
+    let fx = (fast_simple_f64(x, r)?, fast_simple_f64(y, r)?);
+    if geom::clear_violations_f64(fx, pf, 1e-9) > max_violations {
+        return None;
+    }
+    fast_snap(x, y, r)
 }
 
 /// A simple point strictly inside the triangle abc, near its centroid (exact centroid as a
@@ -1362,27 +1388,6 @@ fn fdot(a: (f64, f64), b: (f64, f64)) -> f64 {
     a.0 * b.0 + a.1 * b.1
 }
 
-/// Fan-condition violations of `x` over `poly` in floating point with a relative slack.
-fn violations_f64(x: (f64, f64), poly: &[(f64, f64)], tol: f64) -> usize {
-    let m = poly.len();
-    let mut bad = 0;
-    for i in 0..m {
-        let p = poly[i];
-        let q = poly[(i + 1) % m];
-        let e = fsub(q, p);
-        let t = tol * fdot(e, e);
-        let cross = e.0 * (x.1 - p.1) - e.1 * (x.0 - p.0);
-        let ok = cross > t
-            && fdot(fsub(x, p), e) >= -t
-            && fdot(fsub(x, q), (-e.0, -e.1)) >= -t
-            && fdot(fsub(p, x), fsub(q, x)) >= -t;
-        if !ok {
-            bad += 1;
-        }
-    }
-    bad
-}
-
 /// Fan-centre candidates for the CCW polygon `poly` (algorithms.md §2.3), like
 /// `geom::polygon_center_candidates` but with cheap snapping: the rational vertices of the
 /// arrangement of slab sides and diametral circles, screened in floating point; the best
@@ -1405,7 +1410,7 @@ fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> Vec<(usize, 
         .iter()
         .enumerate()
         .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite() && in_all_f(*x, need))
-        .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k))
+        .map(|(k, (_, x))| (geom::violations_f64(*x, &pf, 1e-9), k))
         .collect();
     scored.sort_unstable();
     let Some(&(best, _)) = scored.first() else {
@@ -1421,7 +1426,7 @@ fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> Vec<(usize, 
         let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
         let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
         for div in [20.0, 500.0] {
-            if let Some(x) = fast_snap(cx, cy, scale / div) {
+            if let Some(x) = fast_snap_if(cx, cy, scale / div, &pf, best) {
                 let v = fan_violations(&x, poly);
                 if v <= best {
                     out.push((v, x));
@@ -1442,7 +1447,7 @@ fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> Vec<(usize, 
         let (fx, fy) = recipes[k].1;
         let mut snapped = false;
         for div in [50.0, 1000.0, 50000.0] {
-            if let Some(s) = fast_snap(fx, fy, scale / div)
+            if let Some(s) = fast_snap_if(fx, fy, scale / div, &pf, fv)
                 && s.bit_size() <= MAX_CANDIDATE_BITS
             {
                 let v = fan_violations(&s, poly);
@@ -1690,6 +1695,7 @@ pub fn polish(cdt: &mut Cdt) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use num_traits::Zero;
 
     #[test]
     fn boundary_cycle_of_two_triangles() {
