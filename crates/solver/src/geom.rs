@@ -89,6 +89,19 @@ pub fn snap(x: f64, y: f64, r: f64) -> Option<Point> {
     Some(Point::new(simple_near(x, r)?, simple_near(y, r)?))
 }
 
+/// [`snap`], built exactly only if floating point does not already show more than
+/// `max_violations` clear fan violations over `pf` (see [`clear_violations_f64`]).
+fn snap_if(x: f64, y: f64, r: f64, pf: &[(f64, f64)], max_violations: usize) -> Option<Point> {
+    // The float value of what `snap` will build (when it takes the float path).
+    let approx = |v: f64| simplest_f64(v - r, v + r).map(|(p, q)| p as f64 / q as f64);
+    if let (Some(ax), Some(ay)) = (approx(x), approx(y))
+        && clear_violations_f64((ax, ay), pf, 1e-9) > max_violations
+    {
+        return None;
+    }
+    snap(x, y, r)
+}
+
 /// The foot of `p` on the segment ab when it lies strictly inside the segment.
 pub fn foot_inside(p: &Point, a: &Point, b: &Point) -> Option<Point> {
     Point::foot_inside_segment(p, a, b)
@@ -381,7 +394,7 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
         let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
         let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
         for div in [20.0, 500.0] {
-            if let Some(x) = snap(cx, cy, scale / div) {
+            if let Some(x) = snap_if(cx, cy, scale / div, &pf, best) {
                 let v = fan_violations(&x, poly);
                 if v <= best {
                     out.push((v, x));
@@ -393,7 +406,7 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
     for (rank, &(fv, k)) in scored.iter().take(keep).enumerate() {
         // A simple point next to the arrangement vertex (cheap, usually inside its cell).
         let (fx, fy) = recipes[k].1;
-        if let Some(s) = snap(fx, fy, scale / 1000.0)
+        if let Some(s) = snap_if(fx, fy, scale / 1000.0, &pf, fv)
             && !poly.contains(&s)
         {
             let v = fan_violations(&s, poly);
