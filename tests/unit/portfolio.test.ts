@@ -5,6 +5,7 @@ import {
   compareBest,
   groupSeeds,
   planExchange,
+  restartSeed,
   withGroupMeta,
 } from '../../web/src/worker/portfolio';
 import { SolverPool, type WorkerLike } from '../../web/src/worker/pool';
@@ -64,6 +65,22 @@ describe('planExchange', () => {
     ]);
     expect(planExchange([undefined, undefined])).toEqual([{ kind: 'continue' }, { kind: 'continue' }]);
     expect(bestIndex([undefined])).toBe(-1);
+  });
+});
+
+describe('restartSeed', () => {
+  it('gives each restart of each member its own reproducible 32-bit seed', () => {
+    const seen = new Set<number>();
+    for (const seed of [0, 1, 2, 7, 2 ** 40 + 3]) {
+      for (let k = 1; k <= 200; k++) {
+        const s = restartSeed(seed, k);
+        expect(Number.isSafeInteger(s) && s >= 0 && s < 2 ** 32).toBe(true);
+        expect(restartSeed(seed, k)).toBe(s);
+        seen.add(s);
+      }
+    }
+    // Neighbouring members (seed, seed + 1) and restarts never share a seed here.
+    expect(seen.size).toBe(5 * 200);
   });
 });
 

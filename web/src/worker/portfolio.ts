@@ -66,6 +66,19 @@ export function groupSeeds(seed: number, jobs: number): number[] {
   return Array.from({ length: Math.max(1, jobs) }, (_, k) => seed + k);
 }
 
+/** The seed of a member's `k`-th warm restart (k >= 1): a 32-bit mix of its own seed and k.
+ * A restart that reused the member's seed from the same start would repeat the same search;
+ * the native portfolio derives fresh restart seeds the same way (SplitMix64 there). */
+export function restartSeed(seed: number, k: number): number {
+  let h = Math.imul((seed >>> 0) ^ Math.floor(seed / 2 ** 32), 0x9e3779b1) ^ Math.imul(k >>> 0, 0x85ebca6b);
+  h ^= h >>> 16;
+  h = Math.imul(h, 0x85ebca6b);
+  h ^= h >>> 13;
+  h = Math.imul(h, 0xc2b2ae35);
+  h ^= h >>> 16;
+  return h >>> 0;
+}
+
 /** Adds `"jobs"` and `"seeds"` to the meta object of a solution (official compact JSON as the
  * wasm module writes it); the coordinates are left untouched (no float round trip). */
 export function withGroupMeta(solutionJson: string, seeds: readonly number[]): string {

@@ -15,7 +15,7 @@ import {
   shouldPost,
   transferables,
 } from './protocol';
-import { withGroupMeta } from './portfolio';
+import { restartSeed, withGroupMeta } from './portfolio';
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -58,6 +58,8 @@ interface Job {
   seed: number;
   /** seeds of the portfolio group (recorded in the solution meta), undefined when alone */
   seeds: number[] | undefined;
+  /** warm restarts so far (each gets a fresh seed, see restartSeed) */
+  restarts: number;
   /** running time before the current run (pauses excluded) */
   activeMs: number;
   /** start of the current run, undefined while paused */
@@ -243,6 +245,7 @@ function handle(req: Request): void {
         budgetMs: req.options.timeLimitMs,
         seed: req.options.seed,
         seeds: req.seeds,
+        restarts: 0,
         activeMs: 0,
         runningSince: req.paused ? undefined : performance.now(),
         lastPost: -Infinity,
@@ -317,7 +320,8 @@ function handle(req: Request): void {
       let next: Solver;
       try {
         const timeLimitMs = Math.max(1, j.budgetMs - elapsed(j));
-        next = Solver.fromSolution(j.instanceJson, req.startJson, { seed: j.seed, timeLimitMs });
+        const seed = restartSeed(j.seed, j.restarts + 1);
+        next = Solver.fromSolution(j.instanceJson, req.startJson, { seed, timeLimitMs });
       } catch (err) {
         if (isCrash(err)) crash(err);
         return; // the offered start is unusable: keep the current search
@@ -328,6 +332,7 @@ function handle(req: Request): void {
         // ignore
       }
       j.solver = next;
+      j.restarts += 1;
       return;
     }
     case 'pace': {
