@@ -51,8 +51,12 @@ use crate::geom::{
 const MAX_CLUSTER: usize = 10;
 /// Largest cluster weight `w` (the radius factor grows like sqrt(w)).
 const MAX_WEIGHT: f64 = 40.0;
-/// Probability that a cluster move accepts an equal count (plateau walk).
-const PLATEAU_P: f64 = 0.05;
+/// Probability that a cluster move may re-solve with as many points as it removed and
+/// accepts an equal count (a plateau walk; otherwise it must save a point). Walking more
+/// keeps the search moving once strict improvements get rare: on four 250-point instances
+/// (2 seeds, 30 s CPU) 0.05 / 0.2 / 0.4 / 0.7 / 1.0 gave 1,645 / 1,622 / 1,614 / 1,602 /
+/// 1,604 points, and on the quick set at 10 s 0.7 gave 997 against 1,008.
+const PLATEAU_P: f64 = 0.7;
 /// Probability that a cluster-round slot tries a relocation instead.
 const RELOCATE_P: f64 = 0.5;
 /// Candidates tried per re-solve of a hole.
