@@ -97,7 +97,11 @@ fn segments_meet(p: (i64, i64), q: (i64, i64), r: (i64, i64), s: (i64, i64)) -> 
         ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)).signum()
     };
     let on = |a: (i64, i64), b: (i64, i64), c: (i64, i64)| {
-        o(a, b, c) == 0 && c.0 >= a.0.min(b.0) && c.0 <= a.0.max(b.0) && c.1 >= a.1.min(b.1) && c.1 <= a.1.max(b.1)
+        o(a, b, c) == 0
+            && c.0 >= a.0.min(b.0)
+            && c.0 <= a.0.max(b.0)
+            && c.1 >= a.1.min(b.1)
+            && c.1 <= a.1.max(b.1)
     };
     let (d1, d2, d3, d4) = (o(p, q, r), o(p, q, s), o(r, s, p), o(r, s, q));
     (d1 * d2 < 0 && d3 * d4 < 0) || on(p, q, r) || on(p, q, s) || on(r, s, p) || on(r, s, q)
@@ -114,7 +118,9 @@ fn untangled_tour(pts: &[(i64, i64)], rng: &mut Pcg64) -> Vec<usize> {
     while !left.is_empty() {
         let last = pts[*tour.last().unwrap()];
         let d = |i: usize| (pts[i].0 - last.0).pow(2) + (pts[i].1 - last.1).pow(2);
-        let k = (0..left.len()).min_by_key(|&k| (d(left[k]), left[k])).unwrap();
+        let k = (0..left.len())
+            .min_by_key(|&k| (d(left[k]), left[k]))
+            .unwrap();
         tour.push(left.swap_remove(k));
     }
     for _pass in 0..10 * n {
