@@ -577,7 +577,7 @@ mod tests {
                 fewer += usize::from(clear < exact);
             }
         }
-        // Borderline points (on a slab line or diametral circle) fail exactly, not clearly.
+        // Points on an edge's line fail exactly (orientation zero) but not clearly.
         assert!(fewer > 0);
     }
 
