@@ -89,17 +89,29 @@ pub fn snap(x: f64, y: f64, r: f64) -> Option<Point> {
     Some(Point::new(simple_near(x, r)?, simple_near(y, r)?))
 }
 
-/// [`snap`], built exactly only if floating point does not already show more than
-/// `max_violations` clear fan violations over `pf` (see [`clear_violations_f64`]).
-fn snap_if(x: f64, y: f64, r: f64, pf: &[(f64, f64)], max_violations: usize) -> Option<Point> {
-    // The float value of what `snap` will build (when it takes the float path).
-    let approx = |v: f64| simplest_f64(v - r, v + r).map(|(p, q)| p as f64 / q as f64);
-    if let (Some(ax), Some(ay)) = (approx(x), approx(y))
-        && clear_violations_f64((ax, ay), pf, 1e-9) > max_violations
+/// `build()`s a snapped candidate only if its float position `approx` (when known) does not
+/// already show more than `max_violations` clear fan violations over `pf` (see
+/// [`clear_violations_f64`]): most snaps that fail are dropped before big-rational work.
+pub(crate) fn screened(
+    approx: Option<(f64, f64)>,
+    pf: &[(f64, f64)],
+    max_violations: usize,
+    build: impl FnOnce() -> Option<Point>,
+) -> Option<Point> {
+    if let Some(a) = approx
+        && clear_violations_f64(a, pf, 1e-9) > max_violations
     {
         return None;
     }
-    snap(x, y, r)
+    build()
+}
+
+/// [`snap`] through [`screened`].
+fn snap_if(x: f64, y: f64, r: f64, pf: &[(f64, f64)], max_violations: usize) -> Option<Point> {
+    // The float value of what `snap` will build (when it takes the float path).
+    let approx = |v: f64| simplest_f64(v - r, v + r).map(|(p, q)| p as f64 / q as f64);
+    let a = approx(x).zip(approx(y));
+    screened(a, pf, max_violations, || snap(x, y, r))
 }
 
 /// The foot of `p` on the segment ab when it lies strictly inside the segment.

@@ -1344,16 +1344,10 @@ pub fn fast_snap(x: f64, y: f64, r: f64) -> Option<Point> {
     Some(Point::new(fast_simple_near(x, r)?, fast_simple_near(y, r)?))
 }
 
-/// [`fast_snap`] built exactly only if floating point does not already show more than
-/// `max_violations` fan violations over `pf` (lenient, so that borderline snaps such as
-/// exact right angles still reach the exact test). Most snaps of a failing hole fail here,
-/// without the big-rational work.
+/// [`fast_snap`] through [`geom::screened`].
 fn fast_snap_if(x: f64, y: f64, r: f64, pf: &[(f64, f64)], max_violations: usize) -> Option<Point> {
-    let fx = (fast_simple_f64(x, r)?, fast_simple_f64(y, r)?);
-    if geom::clear_violations_f64(fx, pf, 1e-9) > max_violations {
-        return None;
-    }
-    fast_snap(x, y, r)
+    let approx = (fast_simple_f64(x, r)?, fast_simple_f64(y, r)?);
+    geom::screened(Some(approx), pf, max_violations, || fast_snap(x, y, r))
 }
 
 /// A simple point strictly inside the triangle abc, near its centroid (exact centroid as a
