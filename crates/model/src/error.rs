@@ -55,6 +55,14 @@ pub enum ModelError {
         /// The value found.
         found: String,
     },
+    /// The text is longer than [`crate::limits::MAX_JSON_BYTES`].
+    #[error("file is {bytes} bytes, more than the {limit} accepted (64 MiB)")]
+    TooLarge {
+        /// Its length.
+        bytes: u64,
+        /// The cap.
+        limit: u64,
+    },
     /// The instance is well-formed but geometrically invalid.
     #[error("invalid instance: {}", join(.0))]
     Invalid(Vec<InstanceError>),

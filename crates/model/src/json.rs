@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
 
 use crate::error::ModelError;
+use crate::limits::{MAX_EDGES, MAX_JSON_BYTES, MAX_POINTS};
 use crate::{Instance, Solution, validate_instance};
 
 /// The `content_type` of every solution file.
@@ -106,24 +107,91 @@ fn read_coords(
         .collect()
 }
 
+/// A JSON array read with a cap on its length, so a hostile file cannot make us allocate
+/// more than the caps in [`crate::limits`] allow (the error names the array and the cap).
+struct Capped<T> {
+    max: usize,
+    what: &'static str,
+    _t: std::marker::PhantomData<T>,
+}
+
+impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for Capped<T> {
+    type Value = Vec<T>;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "an array of at most {} {}", self.max, self.what)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+        let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1024));
+        while let Some(item) = seq.next_element()? {
+            if out.len() == self.max {
+                return Err(serde::de::Error::custom(format!(
+                    "more than {} {}: the limit is {}",
+                    self.max, self.what, self.max
+                )));
+            }
+            out.push(item);
+        }
+        Ok(out)
+    }
+}
+
+fn capped<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+    max: usize,
+    what: &'static str,
+) -> Result<Vec<T>, D::Error> {
+    d.deserialize_seq(Capped {
+        max,
+        what,
+        _t: std::marker::PhantomData,
+    })
+}
+
+fn capped_points<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Vec<T>, D::Error> {
+    capped(d, MAX_POINTS, "coordinates (points per file)")
+}
+
+fn capped_indices<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Vec<T>, D::Error> {
+    capped(d, MAX_EDGES, "entries")
+}
+
+/// Refuses text longer than [`MAX_JSON_BYTES`] before parsing it.
+fn check_size(json: &str) -> Result<(), ModelError> {
+    if json.len() as u64 > MAX_JSON_BYTES {
+        return Err(ModelError::TooLarge {
+            bytes: json.len() as u64,
+            limit: MAX_JSON_BYTES,
+        });
+    }
+    Ok(())
+}
+
 #[derive(Deserialize)]
 struct RawInstance<'a> {
     instance_uid: String,
     num_points: usize,
-    #[serde(borrow)]
+    #[serde(borrow, deserialize_with = "capped_points")]
     points_x: Vec<&'a RawValue>,
-    #[serde(borrow)]
+    #[serde(borrow, deserialize_with = "capped_points")]
     points_y: Vec<&'a RawValue>,
+    #[serde(deserialize_with = "capped_indices")]
     region_boundary: Vec<usize>,
     #[serde(default)]
     num_constraints: Option<usize>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "capped_indices")]
     additional_constraints: Vec<[usize; 2]>,
 }
 
 /// Reads an instance without the geometric checks of [`validate_instance`] (syntax, schema,
 /// exact integer coordinates and array lengths only). Useful to show an invalid instance.
 pub fn parse_instance_unvalidated(json: &str) -> Result<Instance, ModelError> {
+    check_size(json)?;
     let raw: RawInstance = serde_json::from_str(json).map_err(from_serde)?;
     if raw.points_x.len() != raw.num_points {
         return Err(ModelError::Length {
@@ -182,10 +250,11 @@ struct RawSolution<'a> {
     #[serde(default)]
     content_type: Option<String>,
     instance_uid: String,
-    #[serde(borrow)]
+    #[serde(borrow, deserialize_with = "capped_points")]
     steiner_points_x: Vec<&'a RawValue>,
-    #[serde(borrow)]
+    #[serde(borrow, deserialize_with = "capped_points")]
     steiner_points_y: Vec<&'a RawValue>,
+    #[serde(deserialize_with = "capped_indices")]
     edges: Vec<[usize; 2]>,
     #[serde(default)]
     meta: Option<serde_json::Map<String, serde_json::Value>>,
@@ -193,6 +262,7 @@ struct RawSolution<'a> {
 
 /// Reads a solution file: syntax, schema and exact coordinates (no geometry; see the verifier).
 pub fn parse_solution(json: &str) -> Result<Solution, ModelError> {
+    check_size(json)?;
     let raw: RawSolution = serde_json::from_str(json).map_err(from_serde)?;
     if let Some(ct) = &raw.content_type
         && ct != CONTENT_TYPE
@@ -392,5 +462,35 @@ mod tests {
             ),
             "{e}"
         );
+    }
+
+    #[test]
+    fn caps_on_points_and_size_are_clear_errors() {
+        let many = format!("[{}]", vec!["0"; crate::limits::MAX_POINTS + 1].join(","));
+        let json = format!(
+            r#"{{"instance_uid": "t", "num_points": 3, "points_x": {many}, "points_y": [0],
+            "region_boundary": [0, 1, 2], "num_constraints": 0, "additional_constraints": []}}"#
+        );
+        let e = parse_instance(&json).unwrap_err();
+        assert!(matches!(e, ModelError::Schema { .. }), "{e}");
+        assert!(
+            e.to_string().contains("more than 200000 coordinates"),
+            "{e}"
+        );
+        let e = sol(&many, "[0]").unwrap_err();
+        assert!(e.to_string().contains("more than 200000"), "{e}");
+        // Exactly at the cap is fine for the reader (the length check then speaks).
+        let at = format!("[{}]", vec!["0"; crate::limits::MAX_POINTS].join(","));
+        let e = sol(&at, "[0]").unwrap_err();
+        assert!(matches!(e, ModelError::Length { .. }), "{e}");
+
+        let huge = " ".repeat(crate::limits::MAX_JSON_BYTES as usize + 1);
+        let e = parse_instance(&huge).unwrap_err();
+        assert!(matches!(e, ModelError::TooLarge { .. }), "{e}");
+        assert!(e.to_string().contains("64 MiB"), "{e}");
+        assert!(matches!(
+            parse_solution(&huge).unwrap_err(),
+            ModelError::TooLarge { .. }
+        ));
     }
 }

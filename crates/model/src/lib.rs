@@ -27,8 +27,10 @@
 #![warn(missing_docs)]
 
 mod error;
+pub mod file_name;
 pub mod geom;
 mod json;
+pub mod limits;
 mod validate;
 
 use nonobtuse_exact::Point;
