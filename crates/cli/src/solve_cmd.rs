@@ -143,7 +143,7 @@ pub(crate) fn solve_one(
     start: Option<&Solution>,
 ) -> Result<Solved, String> {
     let clock = WallClock::start();
-    let (mut solution, history, first, elapsed) = if config.jobs <= 1 {
+    let (solution, history, first, elapsed) = if config.jobs <= 1 {
         let options = SolverOptions {
             seed: config.seed,
             time_limit_ms: config.time_limit_ms(),
@@ -163,21 +163,9 @@ pub(crate) fn solve_one(
         let mut solution = session
             .best_solution()
             .ok_or_else(|| "the solver produced no solution".to_string())?;
-        let m = &mut solution.meta;
-        m.insert("jobs".into(), serde_json::Value::from(1));
-        m.insert(
-            "max_steps".into(),
-            config
-                .steps
-                .map(serde_json::Value::from)
-                .unwrap_or(serde_json::Value::Null),
-        );
-        if let Some(s) = start {
-            m.insert(
-                "warm_start_steiner".into(),
-                serde_json::Value::from(s.steiner.len()),
-            );
-        }
+        let mut meta = session.run_meta();
+        meta.jobs = Some(1);
+        meta.write_to(&mut solution);
         let p = session.progress();
         (
             solution,
@@ -203,10 +191,6 @@ pub(crate) fn solve_one(
         let first = history.first().map(|h| h.elapsed_ms);
         (solution, history, first, clock.now_ms())
     };
-    if solution.meta.get("time_limit_ms") == Some(&serde_json::Value::Null) {
-        // An unlimited time budget (serde_json has no infinity).
-        solution.meta.remove("time_limit_ms");
-    }
     let report = verify(instance, &solution);
     Ok(Solved {
         solution,

@@ -33,6 +33,7 @@ pub mod crossover;
 mod engine;
 pub mod geom;
 pub mod improve;
+mod meta;
 mod ortho;
 pub mod portfolio;
 
@@ -40,6 +41,7 @@ use nonobtuse_model::{Instance, Solution};
 use serde::Serialize;
 
 pub use engine::Engine;
+pub use meta::{PortfolioMeta, RunMeta};
 pub use ortho::is_axis_parallel;
 
 /// Name and version written into every solution's `meta.solver`.
@@ -183,6 +185,8 @@ pub struct Session {
     first_feasible_ms: Option<f64>,
     stopped: bool,
     history: Vec<HistoryPoint>,
+    /// Steiner count of the solution a warm start began from.
+    warm_start: Option<usize>,
 }
 
 impl Session {
@@ -194,7 +198,7 @@ impl Session {
                 uid: instance.uid.clone(),
                 message,
             })?;
-        Ok(Session::with_engine(engine, options))
+        Ok(Session::with_engine(engine, options, None))
     }
 
     /// Starts a session from an existing solution of `instance` (ours or anyone's): the
@@ -218,10 +222,14 @@ impl Session {
                 message,
             }
         })?;
-        Ok(Session::with_engine(engine, options))
+        Ok(Session::with_engine(
+            engine,
+            options,
+            Some(solution.steiner.len()),
+        ))
     }
 
-    fn with_engine(engine: Engine, options: SolverOptions) -> Session {
+    fn with_engine(engine: Engine, options: SolverOptions, warm_start: Option<usize>) -> Session {
         let mut s = Session {
             engine,
             options,
@@ -229,6 +237,7 @@ impl Session {
             first_feasible_ms: None,
             stopped: false,
             history: Vec::new(),
+            warm_start,
         };
         if s.engine.obtuse() == 0 {
             s.first_feasible_ms = Some(0.0);
@@ -353,16 +362,18 @@ impl Session {
     /// state with the fewest obtuse triangles if none is non-obtuse yet.
     pub fn best_solution(&self) -> Option<Solution> {
         let mut sol = self.engine.best_solution()?;
-        sol.meta
-            .insert("solver".into(), serde_json::Value::from(SOLVER_VERSION));
-        sol.meta
-            .insert("seed".into(), serde_json::Value::from(self.options.seed));
-        sol.meta.insert(
-            "time_limit_ms".into(),
-            serde_json::Value::from(self.options.time_limit_ms),
-        );
-        sol.meta
-            .insert("steps".into(), serde_json::Value::from(self.engine.steps()));
+        self.run_meta().write_to(&mut sol);
         Some(sol)
+    }
+
+    /// What [`Session::best_solution`] writes into `meta`: solver, seed, budget, steps done
+    /// and the warm start's size (`jobs` is left to the driver).
+    pub fn run_meta(&self) -> RunMeta {
+        let mut m = RunMeta::new(self.options.seed);
+        m.time_limit_ms = Some(self.options.time_limit_ms);
+        m.max_steps = self.options.max_steps;
+        m.steps = self.engine.steps();
+        m.warm_start_steiner = self.warm_start;
+        m
     }
 }

@@ -31,7 +31,7 @@ use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
 
 use crate::crossover::{CrossoverOptions, crossover_until};
-use crate::{Clock, HistoryPoint, SOLVER_VERSION, Session, SolverError, SolverOptions};
+use crate::{Clock, HistoryPoint, PortfolioMeta, RunMeta, Session, SolverError, SolverOptions};
 
 /// Share of a wall-clock round a worker may spend on crossovers before it restarts.
 const CROSSOVER_SHARE: f64 = 0.25;
@@ -574,47 +574,24 @@ impl Portfolio {
                 (0, reports.first()?.best.clone()?)
             }
         };
-        use serde_json::Value;
         let o = &self.options;
-        let m = &mut sol.meta;
-        m.clear();
-        m.insert("solver".into(), Value::from(SOLVER_VERSION));
-        m.insert("seed".into(), Value::from(o.seed));
-        m.insert(
-            "seeds".into(),
-            Value::from(
-                self.workers
-                    .iter()
-                    .map(|w| Value::from(w.seed()))
-                    .collect::<Vec<_>>(),
-            ),
-        );
-        m.insert("jobs".into(), Value::from(self.workers.len()));
-        m.insert("time_limit_ms".into(), Value::from(o.time_limit_ms));
-        m.insert(
-            "max_steps".into(),
-            o.max_steps.map(Value::from).unwrap_or(Value::Null),
-        );
-        if o.max_steps.is_some() {
-            m.insert("exchange_steps".into(), Value::from(o.exchange_steps));
-        } else {
-            m.insert("exchange_ms".into(), Value::from(o.exchange_ms));
-        }
-        m.insert("crossover".into(), Value::from(o.crossover));
-        m.insert("steps".into(), Value::from(self.total_steps()));
-        m.insert("rounds".into(), Value::from(self.rounds));
-        m.insert("found_by_worker".into(), Value::from(index));
-        m.insert(
-            "restarts".into(),
-            Value::from(self.workers.iter().map(Worker::restarts).sum::<u64>()),
-        );
-        m.insert(
-            "crossovers".into(),
-            Value::from(self.workers.iter().map(Worker::crossovers).sum::<u64>()),
-        );
-        if let Some(k) = self.warm_start {
-            m.insert("warm_start_steiner".into(), Value::from(k));
-        }
+        let mut m = RunMeta::new(o.seed);
+        m.seeds = Some(self.workers.iter().map(Worker::seed).collect());
+        m.jobs = Some(self.workers.len());
+        m.time_limit_ms = Some(o.time_limit_ms);
+        m.max_steps = o.max_steps;
+        m.steps = self.total_steps();
+        m.warm_start_steiner = self.warm_start;
+        m.portfolio = Some(PortfolioMeta {
+            exchange_steps: o.max_steps.map(|_| o.exchange_steps),
+            exchange_ms: o.max_steps.is_none().then_some(o.exchange_ms),
+            crossover: o.crossover,
+            rounds: self.rounds,
+            found_by_worker: index,
+            restarts: self.workers.iter().map(Worker::restarts).sum::<u64>(),
+            crossovers: self.workers.iter().map(Worker::crossovers).sum::<u64>(),
+        });
+        m.write_to(&mut sol);
         Some(sol)
     }
 }
