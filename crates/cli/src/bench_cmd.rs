@@ -12,6 +12,8 @@ use nonobtuse_model::Instance;
 use nonobtuse_solver::HistoryPoint;
 
 use crate::input::load_instances;
+use crate::interrupt;
+use crate::output::{Writer, show};
 use crate::solve_cmd::{SolveConfig, solve_one};
 
 /// Arguments of `nonobtuse bench`.
@@ -26,7 +28,9 @@ use crate::solve_cmd::{SolveConfig, solve_one};
     threads per core.\n\n\
     Columns: type (family prefix of the uid, for grouping only), n, Steiner points, best known,\n\
     ratio ours/best, time to the first non-obtuse state, total time, verification status,\n\
-    CG:SHOP score (0.5 + 0.5 best/ours if non-obtuse, 0.5 * 0.97^obtuse otherwise).")]
+    CG:SHOP score (0.5 + 0.5 best/ours if non-obtuse, 0.5 * 0.97^obtuse otherwise).\n\n\
+    SIGINT/SIGTERM: running searches stop and keep their best (written with --out), no new\n\
+    instance starts, the table shows what finished; exit status 130 / 143.")]
 pub struct Args {
     /// Instances: files, folders or zips.
     inputs: Vec<PathBuf>,
@@ -65,6 +69,9 @@ pub struct Args {
     /// fixed fractions of the time budget.
     #[arg(long, value_name = "FILE")]
     curve: Option<PathBuf>,
+    /// Also write each verified solution into this folder (named as by `solve`).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
 /// The repository root as built (`crates/cli/../..`), used to find the shared data by
@@ -179,10 +186,15 @@ impl Row {
     }
 }
 
-fn solve_row(inst: &Instance, best: Option<usize>, config: &SolveConfig) -> Row {
+fn solve_row(
+    inst: &Instance,
+    best: Option<usize>,
+    config: &SolveConfig,
+    out: Option<&Writer>,
+) -> Row {
     let mut row = Row {
         family: family(&inst.uid),
-        uid: inst.uid.clone(),
+        uid: show(&inst.uid),
         n: inst.points.len(),
         steiner: None,
         obtuse: None,
@@ -209,6 +221,14 @@ fn solve_row(inst: &Instance, best: Option<usize>, config: &SolveConfig) -> Row 
             } else {
                 "OK".into()
             };
+            if let Some(w) = out
+                && s.report.valid
+                && let Err(e) = w.write(&s.solution)
+            {
+                eprintln!("error: {}: {e}", show(&inst.uid));
+                row.ok = false;
+                row.status = "NOT-WRITTEN".into();
+            }
         }
     }
     row
@@ -334,6 +354,8 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             args.exchange
         ));
     }
+    interrupt::install()?;
+    let writer = args.out.as_deref().map(Writer::new).transpose()?;
     let config = SolveConfig {
         jobs: args.seeds,
         exchange_s: args.exchange,
@@ -382,11 +404,15 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         for _ in 0..jobs {
             scope.spawn(|| {
                 loop {
+                    if interrupt::received().is_some() {
+                        break;
+                    }
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some(inst) = instances.get(i) else {
                         break;
                     };
-                    let row = solve_row(inst, best.get(&inst.uid).copied(), &config);
+                    let row =
+                        solve_row(inst, best.get(&inst.uid).copied(), &config, writer.as_ref());
                     eprintln!(
                         "[{}/{}] {} {} steiner={}",
                         i + 1,
@@ -454,6 +480,14 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
     print_total("all", &rows.iter().collect::<Vec<_>>());
     if let Some(path) = &args.curve {
         write_curve(path, &rows, args.time)?;
+    }
+    if let Some(signal) = interrupt::received() {
+        eprintln!(
+            "stopped by {signal}: {} of {} instances in the table",
+            rows.len(),
+            instances.len()
+        );
+        return Ok(ExitCode::from(interrupt::exit_status(signal)));
     }
     Ok(if failed {
         ExitCode::FAILURE

@@ -13,10 +13,8 @@
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
+use nonobtuse_model::limits::{MAX_JSON_BYTES, MAX_ZIP_ENTRIES, MAX_ZIP_TOTAL_BYTES};
 use nonobtuse_model::{Instance, Solution, parse_instance, parse_solution};
-
-/// Largest file (or zip entry) read, as in the official zip reader (250 MB).
-const MAX_FILE_BYTES: u64 = 250 * 1024 * 1024;
 
 /// Which files to pick from folders and zips.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -150,15 +148,24 @@ fn walk(dir: &Path, kind: Kind, out: &mut Vec<PathBuf>) {
     }
 }
 
+fn too_big(what: &str, bytes: impl std::fmt::Display) -> String {
+    format!("{what} is {bytes} bytes, more than the {MAX_JSON_BYTES} (64 MiB) accepted")
+}
+
 fn read_file(path: &Path) -> Result<String, String> {
     let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(format!(
-            "file is {} bytes, more than the {MAX_FILE_BYTES} accepted",
-            meta.len()
-        ));
+    if meta.len() > MAX_JSON_BYTES {
+        return Err(too_big("file", meta.len()));
     }
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    // Read through a cap too: a pipe or device has no length up front.
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_JSON_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_JSON_BYTES {
+        return Err(too_big("file", format!("more than {MAX_JSON_BYTES}")));
+    }
     String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))
 }
 
@@ -178,6 +185,14 @@ fn read_zip(path: &Path, kind: Kind) -> Vec<TextFile> {
         Ok(a) => a,
         Err(e) => return fail(format!("not a readable zip: {e}")),
     };
+    if archive.len() > MAX_ZIP_ENTRIES {
+        return fail(format!(
+            "zip has {} entries, more than the {MAX_ZIP_ENTRIES} accepted",
+            archive.len()
+        ));
+    }
+    // Uncompressed bytes read so far: entry sizes in a zip can lie, so count what is read.
+    let mut total: u64 = 0;
     let mut out = Vec::new();
     for i in 0..archive.len() {
         let mut entry = match archive.by_index(i) {
@@ -206,26 +221,38 @@ fn read_zip(path: &Path, kind: Kind) -> Vec<TextFile> {
             });
             continue;
         }
-        if entry.size() > MAX_FILE_BYTES {
+        if entry.size() > MAX_JSON_BYTES {
             out.push(TextFile {
                 source,
-                text: Err(format!(
-                    "entry is {} bytes, more than the {MAX_FILE_BYTES} accepted",
-                    entry.size()
-                )),
+                text: Err(too_big("entry (uncompressed)", entry.size())),
             });
             continue;
         }
+        let budget = MAX_ZIP_TOTAL_BYTES - total;
         let mut bytes = Vec::new();
-        let text = match (&mut entry)
-            .take(MAX_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-        {
-            Ok(_) if bytes.len() as u64 > MAX_FILE_BYTES => Err(format!(
-                "entry is more than the {MAX_FILE_BYTES} bytes accepted"
+        let read = (&mut entry)
+            .take(MAX_JSON_BYTES.min(budget) + 1)
+            .read_to_end(&mut bytes);
+        total += bytes.len() as u64;
+        let text = match read {
+            Err(e) => Err(format!("cannot read zip entry: {e}")),
+            Ok(_) if bytes.len() as u64 > budget => {
+                // A zip bomb, or just too much: stop reading this zip here.
+                out.push(TextFile {
+                    source,
+                    text: Err(format!(
+                        "the zip's uncompressed entries add up to more than the \
+                         {MAX_ZIP_TOTAL_BYTES} bytes (256 MiB) accepted; the rest of \
+                         {zip_name} is not read"
+                    )),
+                });
+                break;
+            }
+            Ok(_) if bytes.len() as u64 > MAX_JSON_BYTES => Err(too_big(
+                "entry (uncompressed)",
+                format!("more than {MAX_JSON_BYTES}"),
             )),
             Ok(_) => String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}")),
-            Err(e) => Err(format!("cannot read zip entry: {e}")),
         };
         out.push(TextFile { source, text });
     }

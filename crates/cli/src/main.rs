@@ -5,7 +5,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod bench_cmd;
+mod best_cmd;
 mod input;
+mod interrupt;
+mod output;
 mod solve_cmd;
 mod verify_cmd;
 
@@ -35,6 +38,8 @@ enum Command {
     Solve(solve_cmd::Args),
     /// Solve a set of instances and print a table against the best known counts.
     Bench(bench_cmd::Args),
+    /// Keep the best verified solution per instance across runs, files and zips.
+    Best(best_cmd::Args),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +48,7 @@ fn main() -> ExitCode {
         Command::Verify(args) => verify_cmd::run(args),
         Command::Solve(args) => solve_cmd::run(args),
         Command::Bench(args) => bench_cmd::run(args),
+        Command::Best(args) => best_cmd::run(args),
     };
     match result {
         Ok(code) => code,

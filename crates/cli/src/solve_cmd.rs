@@ -1,17 +1,17 @@
 //! The `solve` subcommand: run the solver on instances and write verified solutions.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
-
-use std::collections::BTreeMap;
 
 use nonobtuse_model::{Instance, Solution, solution_to_json};
 use nonobtuse_solver::portfolio::{Portfolio, PortfolioOptions};
-use nonobtuse_solver::{Clock, HistoryPoint, Session, SolverOptions};
+use nonobtuse_solver::{HistoryPoint, Session, SolverOptions};
 use nonobtuse_verify::{Report, verify};
 
-use crate::input::{load_instances, load_solutions};
+use crate::input::{Loaded, load_instances, load_solutions};
+use crate::interrupt::{self, InterruptClock};
+use crate::output::{Writer, show, write_atomic};
 
 /// Exit code when every instance was solved validly but some solutions still have obtuse
 /// triangles.
@@ -37,9 +37,17 @@ const EXIT_OBTUSE: u8 = 3;
     file (unless --time is also given and runs out first). With --jobs N > 1 the searches\n\
     use seeds seed..seed+N-1 and exchange their best solutions every --exchange-steps steps\n\
     (with --steps) or every --exchange seconds (wall clock, not reproducible).\n\
+    Output names come from the uid through the shared file-name rule (unsafe characters,\n\
+    `..`, reserved and over-long names are changed, and stderr says so; the file keeps the\n\
+    uid); two uids that map to one name get `~2`, `~3`, …; files are written atomically.\n\
+    One instance that cannot be read, solved, verified or written never stops the batch.\n\
+    SIGINT (Ctrl-C) or SIGTERM: the running search stops within about a second, its best\n\
+    state is verified and written, later instances are not started; a second signal ends\n\
+    at once.\n\
     Exit status: 0 if every instance got a verified non-obtuse solution; 1 if any instance\n\
-    could not be read or solved, or its solution failed verification; 2 on usage errors;\n\
-    3 if all solutions are valid but some still have obtuse triangles (they are written).")]
+    could not be read or solved, or its solution failed verification or could not be\n\
+    written; 2 on usage errors; 3 if all solutions are valid but some still have obtuse\n\
+    triangles (they are written); 130 after SIGINT, 143 after SIGTERM.")]
 pub struct Args {
     /// Instances: files, folders or zips.
     #[arg(required = true)]
@@ -71,21 +79,11 @@ pub struct Args {
     /// Exchange by warm start only (no disk crossover of the best with a worse search's own).
     #[arg(long)]
     no_crossover: bool,
-}
-
-/// Wall-clock time for the solver session.
-pub(crate) struct WallClock(Instant);
-
-impl WallClock {
-    pub(crate) fn start() -> WallClock {
-        WallClock(Instant::now())
-    }
-}
-
-impl Clock for WallClock {
-    fn now_ms(&self) -> f64 {
-        self.0.elapsed().as_secs_f64() * 1000.0
-    }
+    /// Solve only the K-th of N slices of the inputs (K is 1-based: 1/4 … 4/4). Instances
+    /// are sorted by uid and dealt out in turn, so N runs with K = 1..N cover every instance
+    /// once; output always goes to a folder.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
 }
 
 /// How to solve one instance.
@@ -142,7 +140,8 @@ pub(crate) fn solve_one(
     config: &SolveConfig,
     start: Option<&Solution>,
 ) -> Result<Solved, String> {
-    let clock = WallClock::start();
+    // Stops at the first SIGINT/SIGTERM with the best state so far (see `interrupt`).
+    let clock = InterruptClock::start();
     let (mut solution, history, first, elapsed) = if config.jobs <= 1 {
         let options = SolverOptions {
             seed: config.seed,
@@ -154,9 +153,22 @@ pub(crate) fn solve_one(
             None => Session::new(instance, options),
         }
         .map_err(|e| e.to_string())?;
+        let mut told = false;
         loop {
             let p = session.step(&clock, 250.0);
-            if p.done {
+            if !told && let Some(k) = p.best_steiner {
+                // Tells a watcher (or a test) that a signal from now on keeps a non-obtuse result.
+                eprintln!(
+                    "{}: non-obtuse after {:.2}s ({k} Steiner points), searching on",
+                    show(&instance.uid),
+                    clock.real_ms() / 1000.0
+                );
+                told = true;
+            }
+            // The +∞ clock ends a step at once; stop explicitly too, because a step that
+            // starts after the signal measures ∞ - ∞ and would not stop the session.
+            if p.done || interrupt::received().is_some() {
+                session.stop();
                 break;
             }
         }
@@ -201,11 +213,25 @@ pub(crate) fn solve_one(
             .ok_or_else(|| "the solver produced no solution".to_string())?;
         let history = portfolio.history();
         let first = history.first().map(|h| h.elapsed_ms);
-        (solution, history, first, clock.now_ms())
+        (solution, history, first, clock.real_ms())
     };
     if solution.meta.get("time_limit_ms") == Some(&serde_json::Value::Null) {
         // An unlimited time budget (serde_json has no infinity).
         solution.meta.remove("time_limit_ms");
+    }
+    // After a signal the clock read +∞: put real times back.
+    let real = clock.real_ms();
+    let finite = |ms: f64| if ms.is_finite() { ms } else { real };
+    let mut history = history;
+    for h in &mut history {
+        h.elapsed_ms = finite(h.elapsed_ms);
+    }
+    let first = first.map(finite);
+    let elapsed = finite(elapsed);
+    if let Some(signal) = interrupt::received() {
+        solution
+            .meta
+            .insert("interrupted".into(), serde_json::Value::from(signal));
     }
     let report = verify(instance, &solution);
     Ok(Solved {
@@ -271,12 +297,71 @@ fn describe_start(instance: &Instance, source: &str, start: &Solution) {
     );
 }
 
-fn target_path(out: Option<&Path>, uid: &str, many: bool) -> PathBuf {
-    let name = format!("{uid}.solution.json");
-    match out {
-        None => PathBuf::from(name),
-        Some(p) if many || p.is_dir() || p.to_string_lossy().ends_with('/') => p.join(name),
-        Some(p) => p.to_path_buf(),
+/// `--shard K/N`: 1-based K of N.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("--shard takes K/N with 1 <= K <= N (K is 1-based), got {s:?}");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        if n == 0 || k == 0 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// The K-th of N slices of `items`: sorted by instance uid (unreadable files by their path),
+/// ties by path, then every N-th item starting at the K-th. The same inputs give the same
+/// slices on every machine, however the files are laid out, and the slices are disjoint and
+/// cover everything.
+pub(crate) fn take_shard<T>(
+    items: Vec<Loaded<T>>,
+    uid: impl Fn(&T) -> &str,
+    shard: Shard,
+) -> Vec<Loaded<T>> {
+    let mut keyed: Vec<(String, Loaded<T>)> = items
+        .into_iter()
+        .map(|(source, item)| {
+            let key = match &item {
+                Ok(t) => uid(t).to_string(),
+                Err(_) => source.clone(),
+            };
+            (key, (source, item))
+        })
+        .collect();
+    keyed.sort_by(|a, b| a.0.cmp(&b.0).then_with(|| a.1.0.cmp(&b.1.0)));
+    keyed
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % shard.n == shard.k - 1)
+        .map(|(_, (_, item))| item)
+        .collect()
+}
+
+/// Where solutions go: one named file, or a folder through the shared [`Writer`].
+enum Target {
+    File(PathBuf),
+    Folder(Writer),
+}
+
+impl Target {
+    fn write(&self, solution: &Solution) -> Result<PathBuf, String> {
+        match self {
+            Target::File(p) => {
+                write_atomic(p, &solution_to_json(solution))?;
+                Ok(p.clone())
+            }
+            Target::Folder(w) => w.write(solution),
+        }
     }
 }
 
@@ -303,6 +388,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             args.exchange
         ));
     }
+    interrupt::install()?;
     let config = SolveConfig {
         time_s: match (args.time, args.steps) {
             (Some(t), _) => Some(t),
@@ -327,7 +413,20 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             }
         },
     };
-    let instances = load_instances(&args.inputs);
+    let mut instances = load_instances(&args.inputs);
+    if instances.is_empty() {
+        return Err("no instance files found".to_string());
+    }
+    if let Some(shard) = args.shard {
+        let total = instances.len();
+        instances = take_shard(instances, |i: &Instance| i.uid.as_str(), shard);
+        eprintln!(
+            "shard {}/{}: {} of {total} instance files",
+            shard.k,
+            shard.n,
+            instances.len()
+        );
+    }
     // A --from file given with one instance goes with it (a uid mismatch is then reported
     // as that instance's error); folders and zips, or a file with several instances, are
     // matched by uid.
@@ -335,16 +434,15 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         && args.from.as_ref().is_some_and(|p| {
             p.is_file() && !p.extension().is_some_and(|e| e.eq_ignore_ascii_case("zip"))
         });
-    if instances.is_empty() {
-        return Err("no instance files found".to_string());
-    }
-    let many = instances.len() > 1;
-    if let Some(out) = &args.out
-        && (many || out.to_string_lossy().ends_with('/'))
-    {
-        std::fs::create_dir_all(out)
-            .map_err(|e| format!("cannot create output folder {}: {e}", out.display()))?;
-    }
+    // One named file only for one instance given as a file; a shard always writes a folder.
+    let to_folder = instances.len() > 1 || args.shard.is_some();
+    let target = match &args.out {
+        Some(p) if !to_folder && !p.is_dir() && !p.to_string_lossy().ends_with('/') => {
+            Target::File(p.clone())
+        }
+        Some(p) => Target::Folder(Writer::new(p)?),
+        None => Target::Folder(Writer::new(Path::new("."))?),
+    };
     if let Some(starts) = &starts
         && !single_from
     {
@@ -354,13 +452,21 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             .collect();
         for (uid, (source, _)) in starts {
             if !uids.contains(uid.as_str()) {
-                eprintln!("warning: --from {source}: no instance with uid {uid}; ignored");
+                eprintln!(
+                    "warning: --from {source}: no instance with uid {}; ignored",
+                    show(uid)
+                );
             }
         }
     }
     let mut failed = false;
     let mut obtuse_left = false;
+    let mut skipped = 0;
     for (source, inst) in instances {
+        if interrupt::received().is_some() {
+            skipped += 1;
+            continue;
+        }
         let inst = match inst {
             Ok(i) => i,
             Err(e) => {
@@ -369,6 +475,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
                 continue;
             }
         };
+        let uid = show(&inst.uid);
         for w in &inst.warnings {
             eprintln!("warning: {source}: {w}");
         }
@@ -381,8 +488,8 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             Some((from, sol)) => {
                 if sol.instance_uid != inst.uid {
                     println!(
-                        "{} FAIL --from {from}: the solution is for instance '{}', not '{}'; not written",
-                        inst.uid, sol.instance_uid, inst.uid
+                        "{uid} FAIL --from {from}: the solution is for instance {}, not {uid}; not written",
+                        show(&sol.instance_uid)
                     );
                     failed = true;
                     continue;
@@ -390,10 +497,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
                 describe_start(&inst, from, sol);
             }
             None if starts.is_some() => {
-                eprintln!(
-                    "{}: no --from solution with this uid; starting from scratch",
-                    inst.uid
-                );
+                eprintln!("{uid}: no --from solution with this uid; starting from scratch");
             }
             None => {}
         }
@@ -403,7 +507,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
                 let from = start
                     .map(|(f, _)| format!("--from {f}: "))
                     .unwrap_or_default();
-                println!("{} FAIL {from}{e}; not written", inst.uid);
+                println!("{uid} FAIL {from}{e}; not written");
                 failed = true;
                 continue;
             }
@@ -416,16 +520,21 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
                 .map(|e| e.message.clone())
                 .unwrap_or_default();
             println!(
-                "{} FAIL solution did not verify ({} issues; first: {first}); not written",
-                inst.uid,
+                "{uid} FAIL solution did not verify ({} issues; first: {first}); not written",
                 r.errors.len()
             );
             failed = true;
             continue;
         }
-        let path = target_path(args.out.as_deref(), &inst.uid, many);
-        std::fs::write(&path, solution_to_json(&solved.solution))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let path = match target.write(&solved.solution) {
+            Ok(p) => p,
+            Err(e) => {
+                // One unwritable file never stops the batch.
+                println!("{uid} FAIL {e}");
+                failed = true;
+                continue;
+            }
+        };
         let first = solved
             .first_feasible_ms
             .map(|ms| format!("{:.2}s", ms / 1000.0))
@@ -436,13 +545,26 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             obtuse_left = true;
             format!("OBTUSE obtuse={}", r.obtuse_triangles)
         };
+        let cut = solved
+            .solution
+            .meta
+            .get("interrupted")
+            .and_then(|v| v.as_str())
+            .map(|s| format!(" (stopped by {s})"))
+            .unwrap_or_default();
         println!(
-            "{} {status} steiner={} first_non_obtuse={first} time={:.2}s -> {}",
-            inst.uid,
+            "{uid} {status} steiner={} first_non_obtuse={first} time={:.2}s -> {}{cut}",
             r.steiner_points,
             solved.elapsed_ms / 1000.0,
             path.display()
         );
+    }
+    if let Some(signal) = interrupt::received() {
+        eprintln!(
+            "stopped by {signal}: the best verified solution of the running instance was written; \
+             {skipped} instance(s) not started"
+        );
+        return Ok(ExitCode::from(interrupt::exit_status(signal)));
     }
     Ok(if failed {
         ExitCode::FAILURE

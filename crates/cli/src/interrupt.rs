@@ -1,0 +1,93 @@
+//! SIGINT / SIGTERM: the first one asks every running search to stop and keep its best; a
+//! second one ends the process at once.
+//!
+//! A search stops by its clock: once a signal has arrived, [`InterruptClock`] reads +∞, which
+//! is past every time budget and every exchange deadline, so sessions and portfolios return
+//! their best state within one solver step. Uses `signal-hook` (its handlers only store to
+//! atomics, which is all a signal handler may safely do).
+
+use std::sync::Arc;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use nonobtuse_solver::Clock;
+use signal_hook::consts::{SIGINT, SIGTERM};
+
+struct Flags {
+    seen: Arc<AtomicBool>,
+    which: Arc<AtomicUsize>,
+}
+
+static FLAGS: OnceLock<Flags> = OnceLock::new();
+
+/// Exit status after SIGINT (128 + 2, as shells report it).
+pub(crate) const EXIT_SIGINT: u8 = 130;
+/// Exit status after SIGTERM (128 + 15), e.g. a Slurm job at its time limit.
+pub(crate) const EXIT_SIGTERM: u8 = 143;
+
+/// Installs the handlers (once; later calls do nothing).
+pub(crate) fn install() -> Result<(), String> {
+    if FLAGS.get().is_some() {
+        return Ok(());
+    }
+    let flags = Flags {
+        seen: Arc::new(AtomicBool::new(false)),
+        which: Arc::new(AtomicUsize::new(0)),
+    };
+    for sig in [SIGINT, SIGTERM] {
+        let err = |e: std::io::Error| format!("cannot install the signal handler: {e}");
+        // Registered first, so it acts only if an earlier signal already set the flag.
+        signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, flags.seen.clone())
+            .map_err(err)?;
+        signal_hook::flag::register_usize(sig, flags.which.clone(), sig as usize).map_err(err)?;
+        signal_hook::flag::register(sig, flags.seen.clone()).map_err(err)?;
+    }
+    let _ = FLAGS.set(flags);
+    Ok(())
+}
+
+/// The signal received, if any: `Some("SIGINT")` or `Some("SIGTERM")`.
+pub(crate) fn received() -> Option<&'static str> {
+    let f = FLAGS.get()?;
+    if !f.seen.load(Ordering::SeqCst) {
+        return None;
+    }
+    Some(match f.which.load(Ordering::SeqCst) as i32 {
+        SIGINT => "SIGINT",
+        _ => "SIGTERM",
+    })
+}
+
+/// The documented exit status for a run cut short by `signal`.
+pub(crate) fn exit_status(signal: &str) -> u8 {
+    if signal == "SIGINT" {
+        EXIT_SIGINT
+    } else {
+        EXIT_SIGTERM
+    }
+}
+
+/// Wall-clock time that jumps to +∞ once a signal has arrived (see the module docs).
+pub(crate) struct InterruptClock(Instant);
+
+impl InterruptClock {
+    pub(crate) fn start() -> InterruptClock {
+        InterruptClock(Instant::now())
+    }
+
+    /// Real elapsed milliseconds, whatever the signals.
+    pub(crate) fn real_ms(&self) -> f64 {
+        self.0.elapsed().as_secs_f64() * 1000.0
+    }
+}
+
+impl Clock for InterruptClock {
+    fn now_ms(&self) -> f64 {
+        if received().is_some() {
+            f64::INFINITY
+        } else {
+            self.real_ms()
+        }
+    }
+}
