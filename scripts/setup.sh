@@ -2,7 +2,8 @@
 # Idempotent installer for everything `npm start` / `npm test` need on a fresh Debian machine:
 # rustfmt + clippy, the wasm32 target, wasm-bindgen-cli (same version as Cargo.lock), node_modules,
 # and Debian's chromium (for the e2e tests). Each step is skipped when already satisfied.
-# Safe to run without stdin (CI). Set NONOBTUSE_SKIP_CHROMIUM=1 to skip the browser install.
+# Safe to run without stdin (CI). Set NONOBTUSE_SKIP_CHROMIUM=1 to skip the browser install,
+# NONOBTUSE_SKIP_PARALLEL=1 to skip GNU parallel (used by the cluster-recipe test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -69,6 +70,19 @@ if [ "${NONOBTUSE_SKIP_CHROMIUM:-0}" != "1" ] && [ ! -x "$chromium_path" ]; then
     $sudo apt-get install -y -qq chromium </dev/null >/dev/null
   else
     log "warning: $chromium_path missing and no apt-get; e2e tests will fail"
+  fi
+fi
+# --- GNU parallel for the cluster recipe test (bench/parallel-solve.sh) ----------------------
+if [ "${NONOBTUSE_SKIP_PARALLEL:-0}" != "1" ] && ! command -v parallel >/dev/null 2>&1; then
+  if command -v apt-get >/dev/null 2>&1; then
+    sudo=""
+    if [ "$(id -u)" != "0" ]; then sudo="sudo -n"; fi
+    log "apt-get install parallel (GNU parallel)"
+    export DEBIAN_FRONTEND=noninteractive
+    $sudo apt-get update -qq </dev/null >/dev/null
+    $sudo apt-get install -y -qq parallel </dev/null >/dev/null
+  else
+    log "warning: GNU parallel missing and no apt-get; the parallel recipe test will fail"
   fi
 fi
 log "ok"
