@@ -213,7 +213,8 @@ fn read_zip(path: &Path, kind: Kind) -> Vec<TextFile> {
         if folders[..folders.len() - 1].iter().any(|f| is_hidden(f)) {
             continue;
         }
-        let source = format!("{zip_name}:{name}");
+        // Entry names are data too: escaped, so they cannot forge output lines.
+        let source = format!("{zip_name}:{}", crate::output::show(&name));
         if entry.enclosed_name().is_none() {
             out.push(TextFile {
                 source,

@@ -292,7 +292,7 @@ fn describe_start(instance: &Instance, source: &str, start: &Solution) {
     };
     eprintln!(
         "{}: warm start from {source}: {} Steiner points, {status}",
-        instance.uid,
+        show(&instance.uid),
         start.steiner.len()
     );
 }

@@ -9,6 +9,7 @@ use nonobtuse_verify::{Report, verify};
 use serde::Serialize;
 
 use crate::input::{load_instances, load_solutions};
+use crate::output::show;
 
 /// Exit code when every solution is valid but some have obtuse triangles.
 const EXIT_OBTUSE: u8 = 3;
@@ -67,7 +68,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
                 if let Some((first, _)) = by_uid.get(&inst.uid) {
                     eprintln!(
                         "warning: {source}: instance {} already read from {first}; ignored",
-                        inst.uid
+                        show(&inst.uid)
                     );
                     continue;
                 }
@@ -122,7 +123,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             failed = true;
             let e = format!("no instance with uid {:?} was given", sol.instance_uid);
             if !args.json {
-                println!("{} FAIL {e} ({source})", sol.instance_uid);
+                println!("{} FAIL {e} ({source})", show(&sol.instance_uid));
             }
             entries.push(Entry {
                 solution: source,
@@ -144,7 +145,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             "ok"
         };
         if !args.json {
-            print_line(&sol.instance_uid, &report, args.details);
+            print_line(&show(&sol.instance_uid), &report, args.details);
         }
         entries.push(Entry {
             solution: source,
