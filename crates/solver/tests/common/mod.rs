@@ -5,10 +5,10 @@ use std::path::PathBuf;
 
 use nonobtuse_model::{Instance, Solution, parse_instance};
 
-/// A challenge instance from `../shared/instances/challenge`.
+/// A challenge instance copied into `tests/fixtures/challenge` (repository root).
 pub fn challenge(uid: &str) -> Instance {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/instances/challenge")
+        .join("../../tests/fixtures/challenge")
         .join(format!("{uid}.instance.json"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     parse_instance(&text).unwrap()
