@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use nonobtuse_model::Instance;
-use nonobtuse_solver::improve::{
+use nonobtuse_solver::internals::{
     Improver, MoveKind, MoveOutcome, cdt_from_solution, polish, solution_from_cdt,
 };
 use nonobtuse_solver::{Phase, Session, SolverOptions};

@@ -1,7 +1,9 @@
 //! Developer tool: solve instance files and print one line each (no verification; use the
 //! CLI `nonobtuse solve` for verified output).
 //!
-//! `cargo run --release -p nonobtuse-solver --example solve_files -- [--ms T] [--seed N] [-v] [--construct] [--svg PREFIX] FILE...`
+//! `cargo run --release -p nonobtuse-solver --example solve_files -- [--ms T] [--seed N] [-v [--tris]] [--construct] [--svg PREFIX] FILE...`
+//!
+//! `-v` prints the state after every step; `--tris` adds the obtuse triangles.
 //!
 //! `--svg PREFIX` writes the final state of each run to `PREFIX<uid>.svg` (obtuse triangles
 //! red, Steiner points blue), to look at where a construction stalls.
@@ -23,6 +25,7 @@ fn main() {
     let mut seed = 0u64;
     let mut construct_only = false;
     let mut verbose = false;
+    let mut tris = false;
     let mut svg: Option<String> = None;
     let mut i = 0;
     while i < args.len() {
@@ -37,6 +40,9 @@ fn main() {
             args.drain(i..i + 2);
         } else if args[i] == "-v" {
             verbose = true;
+            args.remove(i);
+        } else if args[i] == "--tris" {
+            tris = true;
             args.remove(i);
         } else if args[i] == "--construct" {
             construct_only = true;
@@ -60,6 +66,9 @@ fn main() {
             let p = s.step(&clock, if verbose { 0.0 } else { 100.0 });
             if verbose {
                 eprintln!("{:8.1} {}", clock.now_ms(), s.debug_state());
+                if tris {
+                    eprint!("{}", s.debug_obtuse());
+                }
             }
             if p.done || (construct_only && p.phase != Phase::Construct) {
                 break;

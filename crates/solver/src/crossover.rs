@@ -6,7 +6,7 @@
 //! point `y` of `B`, such that `B` has at least 3 Steiner points in `D` (and, if more than 15,
 //! at most a third of all its Steiner points). Replace `B`'s points in `D` by `J`'s (which
 //! must be fewer), rebuild the exact CDT and repair it with the engine's construction
-//! ([`Engine::from_cdt`] and a small step budget). The result is accepted if the exact CDT
+//! ([`Engine::from_cdt`](crate::internals::Engine::from_cdt) and a small step budget). The result is accepted if the exact CDT
 //! has no obtuse triangle and fewer Steiner points than `B` (an equal count with a small
 //! probability, for plateau walks).
 //!
@@ -31,7 +31,9 @@ use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 use rand_core::RngCore;
 
-use crate::{Engine, improve};
+use crate::Engine;
+use crate::rng::below;
+use crate::warm_start::solution_from_cdt;
 
 /// Disks with more Steiner points of `B` than this may hold at most a third of them.
 const SMALL_DISK: usize = 15;
@@ -72,14 +74,6 @@ pub struct CrossoverOutcome {
     pub tries: usize,
     /// Engine steps spent on repairs (deterministic work units).
     pub steps: u64,
-}
-
-fn below(rng: &mut dyn RngCore, n: usize) -> usize {
-    if n == 0 {
-        0
-    } else {
-        (rng.next_u64() % n as u64) as usize
-    }
 }
 
 /// Indices of `b`'s Steiner points in a random admissible disk, with the disk, or `None` if
@@ -225,7 +219,7 @@ pub fn crossover_until(
         let count = cdt.steiner_count();
         let equal_ok = count == b_count && below(rng, 1000) < options.equal_per_mille as usize;
         if count < b_count || equal_ok {
-            out.accepted = Some(improve::solution_from_cdt(cdt, &instance.uid));
+            out.accepted = Some(solution_from_cdt(cdt, &instance.uid));
             return out;
         }
     }

@@ -1,18 +1,28 @@
 //! Non-obtuse triangulation search for CG:SHOP 2025 instances.
 //!
-//! A [`Session`] holds an exact CDT (`nonobtuse-cdt`) as its search state and works in two
-//! phases:
-//! - **construct** (Phase A): greedy insertion of Steiner points (altitude drops onto
-//!   constrained segments, polygon-centre points, simple points on segments, grid points on
-//!   axis-parallel inputs, circumcentre/centroid fallbacks), each chosen by exact trial
-//!   insertion under the cost `S + 2·B_ns + 1.1·B`, until no triangle is obtuse;
-//! - **improve** (Phase B): removal of Steiner points (alone, or two replaced by one),
-//!   accepted only when the result is still non-obtuse with fewer points.
+//! This crate root is the facade: a [`Session`] (one seeded search, driven step by step),
+//! [`portfolio`] (several sessions exchanging solutions by value, so web workers can do the
+//! same), [`crossover`] (two solutions combined by swapping the Steiner points inside a
+//! disk), [`RunMeta`] (what a solution's `meta` records) and the error types. Parts below
+//! that, for tools and tests, are re-exported from [`internals`].
 //!
-//! Around a session: [`portfolio`] runs several seeded sessions that exchange their best
-//! solutions (by value, so web workers can do the same), and [`crossover`] combines two
-//! solutions by swapping the Steiner points inside a disk and repairing. [`Session::history`]
-//! is the anytime curve (best count against steps and time).
+//! A session holds an exact CDT (`nonobtuse-cdt`) as its search state and works in two
+//! phases:
+//! - **construct** (Phase A, `engine`): greedy insertion of Steiner points (altitude drops
+//!   onto constrained segments, polygon-centre points, simple points on segments, grid points
+//!   on axis-parallel inputs, circumcentre/centroid fallbacks), each chosen by exact trial
+//!   insertion under the cost `S + 2·B_ns + 1.1·B` plus needle, crowding and bit charges,
+//!   until no triangle is obtuse; prunes, kicks, LEPP refinement, resets and restarts (each
+//!   with the next `Strategy`) when it stalls;
+//! - **improve** (Phase B, `moves`): remove one point, merge two into one, replace three by
+//!   two, cluster destroy-and-repair and relocations, each accepted only when the result is
+//!   still non-obtuse with fewer (plateau moves: as many) points; coordinate polish
+//!   (`polish`) between rounds.
+//!
+//! Modules by concept: `candidates` (where a point might go), `snap` (simple rationals),
+//! `screen` (float pre-tests), `geom` (exact constructions), `cost` (the move cost),
+//! `warm_start` (solution ↔ CDT), `meta`, `rng`. [`Session::history`] is the anytime curve
+//! (best count against steps and time).
 //!
 //! Work is counted in deterministic *steps*; a seed plus a step budget reproduces a run.
 //! Time enters only through the [`Clock`] trait (no `std::time` inside, so it runs on wasm).
@@ -28,21 +38,39 @@
 
 #![deny(rustdoc::broken_intra_doc_links)]
 
+mod candidates;
 mod cost;
 pub mod crossover;
 mod engine;
-pub mod geom;
-pub mod improve;
+mod error;
+mod geom;
 mod meta;
+mod moves;
 mod ortho;
+mod polish;
 pub mod portfolio;
+mod rng;
+mod screen;
+mod snap;
+mod strategy;
+mod warm_start;
 
 use nonobtuse_model::{Instance, Solution};
 use serde::Serialize;
 
-pub use engine::Engine;
+use engine::Engine;
+pub use error::{SolverError, WarmStartError};
 pub use meta::{PortfolioMeta, RunMeta};
-pub use ortho::is_axis_parallel;
+
+/// Solver parts below the [`Session`] API, for tools, benchmarks and tests: the engine, the
+/// Phase B improver, the polish and the solution ↔ CDT conversions. Not a stable API.
+pub mod internals {
+    pub use crate::engine::Engine;
+    pub use crate::moves::{ImproveStats, Improver, MoveKind, MoveOutcome};
+    pub use crate::ortho::is_axis_parallel;
+    pub use crate::polish::polish;
+    pub use crate::warm_start::{cdt_from_solution, solution_from_cdt};
+}
 
 /// Name and version written into every solution's `meta.solver`.
 pub const SOLVER_VERSION: &str = concat!("nonobtuse ", env!("CARGO_PKG_VERSION"));
@@ -137,43 +165,10 @@ pub struct Snapshot {
     pub changed: Vec<u32>,
 }
 
-/// Why a session could not start.
-#[derive(Debug, thiserror::Error)]
-pub enum SolverError {
-    /// The instance failed validation.
-    #[error("invalid instance {uid}: {message}")]
-    InvalidInstance {
-        /// The instance uid.
-        uid: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// The CDT of the input could not be built.
-    #[error("could not triangulate instance {uid}: {message}")]
-    Triangulation {
-        /// The instance uid.
-        uid: String,
-        /// The kernel's error.
-        message: String,
-    },
-    /// A warm-start solution does not fit the instance.
-    #[error("cannot start instance {uid} from the given solution: {message}")]
-    BadStart {
-        /// The instance uid.
-        uid: String,
-        /// What is wrong, and where.
-        message: String,
-    },
-}
-
 fn validate(instance: &Instance) -> Result<(), SolverError> {
     nonobtuse_model::validate_instance(instance).map_err(|errors| SolverError::InvalidInstance {
         uid: instance.uid.clone(),
-        message: errors
-            .iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("; "),
+        errors,
     })
 }
 
@@ -194,9 +189,9 @@ impl Session {
     pub fn new(instance: &Instance, options: SolverOptions) -> Result<Session, SolverError> {
         validate(instance)?;
         let engine =
-            Engine::new(instance, options.seed).map_err(|message| SolverError::Triangulation {
+            Engine::new(instance, options.seed).map_err(|source| SolverError::Triangulation {
                 uid: instance.uid.clone(),
-                message,
+                source,
             })?;
         Ok(Session::with_engine(engine, options, None))
     }
@@ -210,16 +205,16 @@ impl Session {
         options: SolverOptions,
     ) -> Result<Session, SolverError> {
         validate(instance)?;
-        let start = improve::cdt_from_solution(instance, solution).map_err(|message| {
+        let start = warm_start::cdt_from_solution(instance, solution).map_err(|source| {
             SolverError::BadStart {
                 uid: instance.uid.clone(),
-                message,
+                source,
             }
         })?;
-        let engine = Engine::from_cdt(instance, options.seed, start).map_err(|message| {
+        let engine = Engine::from_cdt(instance, options.seed, start).map_err(|source| {
             SolverError::Triangulation {
                 uid: instance.uid.clone(),
-                message,
+                source,
             }
         })?;
         Ok(Session::with_engine(
@@ -346,6 +341,12 @@ impl Session {
     #[doc(hidden)]
     pub fn debug_state(&self) -> String {
         self.engine.debug_state()
+    }
+
+    /// The obtuse triangles, one line each (for debugging tools).
+    #[doc(hidden)]
+    pub fn debug_obtuse(&self) -> String {
+        self.engine.obtuse_listing()
     }
 
     /// The current triangulation for drawing.

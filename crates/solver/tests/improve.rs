@@ -8,10 +8,10 @@ use common::challenge;
 use nonobtuse_cdt::Cdt;
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
-use nonobtuse_solver::improve::{
+use nonobtuse_solver::internals::{
     Improver, MoveKind, MoveOutcome, cdt_from_solution, polish, solution_from_cdt,
 };
-use nonobtuse_solver::{Phase, Session, SolverOptions};
+use nonobtuse_solver::{Phase, Session, SolverOptions, WarmStartError};
 
 /// The session's first non-obtuse state, as a solution.
 fn first_feasible(instance: &Instance, seed: u64) -> Solution {
@@ -238,10 +238,10 @@ fn warm_start_round_trip() {
     }
 }
 
-fn err_of(r: Result<Cdt, String>) -> String {
+fn err_of(r: Result<Cdt, WarmStartError>) -> String {
     match r {
         Ok(_) => panic!("a broken solution was accepted"),
-        Err(e) => e,
+        Err(e) => e.to_string(),
     }
 }
 
@@ -284,6 +284,17 @@ fn broken_solutions_give_clear_errors() {
     dup.steiner.push(inst.points[0].clone());
     let e = err_of(cdt_from_solution(&inst, &dup));
     assert!(e.contains("Steiner point"), "{e}");
+    // The kernel's refusal is kept as the typed source, not flattened into the message only.
+    match cdt_from_solution(&inst, &dup) {
+        Err(e @ WarmStartError::Insert { .. }) => {
+            assert!(std::error::Error::source(&e).is_some())
+        }
+        other => panic!("expected an insertion error, got {:?}", other.err()),
+    }
+    assert!(matches!(
+        cdt_from_solution(&inst, &wrong_uid),
+        Err(WarmStartError::WrongInstance { .. })
+    ));
 }
 
 fn square(steiner: &[(i64, i64)]) -> (Instance, Cdt) {

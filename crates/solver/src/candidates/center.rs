@@ -1,0 +1,439 @@
+//! Owns fan centres: the exact polygon-centre conditions of a Steiner point over a CCW
+//! polygon (algorithms.md §2.3), the rational vertices of their arrangement ([`Recipe`]s
+//! built in homogeneous integers), and two candidate generators over them, one per phase
+//! ([`polygon_center_candidates`] snaps with [`crate::snap::snap`],
+//! [`center_candidates`] with [`crate::snap::fast_snap`] and disk screens).
+
+use nonobtuse_exact::{AngleClass, BigInt, Orientation, Point, angle_at, orient};
+use num_traits::Zero;
+
+use crate::geom::{MAX_CANDIDATE_BITS, poly_scale};
+use crate::screen::{Disk, dot, in_all_f, sub, violations_f64};
+use crate::snap::{fast_snap_if, snap_if};
+
+/// Number of edges of the CCW polygon `poly` at which the fan from `x` fails the
+/// polygon-centre conditions (a) x strictly left, (b) x in the perpendicular slab, (c) x
+/// outside the open diametral disk (algorithms.md §2.3). Zero means the fan is valid and
+/// non-obtuse.
+pub fn fan_violations(x: &Point, poly: &[Point]) -> usize {
+    let m = poly.len();
+    (0..m)
+        .filter(|&i| !fan_edge_ok(x, &poly[i], &poly[(i + 1) % m]))
+        .count()
+}
+
+/// The three conditions for one polygon edge (p, q).
+pub fn fan_edge_ok(x: &Point, p: &Point, q: &Point) -> bool {
+    orient(p, q, x) == Orientation::CounterClockwise
+        && angle_at(x, p, q) != AngleClass::Obtuse
+        && angle_at(x, q, p) != AngleClass::Obtuse
+        && angle_at(p, x, q) != AngleClass::Obtuse
+}
+
+/// How a fan-centre candidate is constructed (exactly) from the polygon.
+#[derive(Clone, Copy)]
+pub(crate) enum Recipe {
+    /// Intersection of slab sides `i` and `j` (slab side `2e` passes through the start of
+    /// edge `e`, `2e + 1` through its end).
+    Lines(usize, usize),
+    /// Second intersection of slab side `l` (through vertex `v`) with the diametral circle of
+    /// the edge `(u, w)` through `v`.
+    LineCircle(usize, usize, usize, usize),
+    /// Foot of vertex `i` on the line of its two neighbours.
+    Foot(usize),
+}
+
+/// Slab side `s` of the polygon as integers `(a, b, c)` of the line `a·x + b·y = c`: the
+/// line through the start (even `s`) or end (odd `s`) of edge `s / 2`, normal to the edge.
+fn slab_line(poly: &[Point], s: usize) -> (BigInt, BigInt, BigInt) {
+    let m = poly.len();
+    let e = s / 2;
+    let (p, q) = (&poly[e], &poly[(e + 1) % m]);
+    let at = if s.is_multiple_of(2) { p } else { q };
+    let ((px, py, pw), (qx, qy, qw)) = (p.homogeneous(), q.homogeneous());
+    let (ax, ay, aw) = at.homogeneous();
+    let nx = qx * pw - px * qw;
+    let ny = qy * pw - py * qw;
+    let c = &nx * ax + &ny * ay;
+    (nx * aw, ny * aw, c)
+}
+
+/// The exact point a recipe describes (homogeneous integer arithmetic, one reduction at
+/// the end); `None` when it degenerates.
+pub(crate) fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
+    let m = poly.len();
+    match r {
+        Recipe::Lines(i, j) => {
+            let (a1, b1, c1) = slab_line(poly, i);
+            let (a2, b2, c2) = slab_line(poly, j);
+            let det = &a1 * &b2 - &b1 * &a2;
+            let x = &c1 * &b2 - &b1 * &c2;
+            let y = &a1 * &c2 - &c1 * &a2;
+            Point::from_homogeneous(x, y, det)
+        }
+        Recipe::LineCircle(s, v, u, w) => {
+            // x = p + t·d on the circle with diameter uw, where p is on it too:
+            // t = −((p − u) + (p − w))·d / |d|², the other root being t = 0.
+            let (nx, ny, _) = slab_line(poly, s);
+            let (dx, dy) = (-ny, nx);
+            let dd = &dx * &dx + &dy * &dy;
+            let ((px, py, pw), (ux, uy, uw), (wx, wy, ww)) = (
+                poly[v].homogeneous(),
+                poly[u].homogeneous(),
+                poly[w].homogeneous(),
+            );
+            let uww = uw * ww;
+            let k = pw * &uww;
+            let gx = BigInt::from(2) * px * &uww - ux * pw * ww - wx * pw * uw;
+            let gy = BigInt::from(2) * py * &uww - uy * pw * ww - wy * pw * uw;
+            let gd = &gx * &dx + &gy * &dy;
+            if gd.is_zero() || dd.is_zero() {
+                return None;
+            }
+            let x = px * &uww * &dd - &gd * &dx;
+            let y = py * &uww * &dd - &gd * &dy;
+            Point::from_homogeneous(x, y, k * dd)
+        }
+        Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
+    }
+}
+
+/// The float positions of the rational vertices of a polygon's fan-centre arrangement (slab
+/// sides pairwise, slab side with a diametral circle through its vertex, vertex feet on the
+/// line of its neighbours), each with the recipe that builds it exactly. Shared by
+/// [`polygon_center_candidates`] and the improver's hole filling, which snap differently.
+pub(crate) fn center_recipes(pf: &[(f64, f64)]) -> Vec<(Recipe, (f64, f64))> {
+    let m = pf.len();
+    // slab side s: through vertex sv(s), normal = direction of its edge.
+    let sv = |s: usize| {
+        if s.is_multiple_of(2) {
+            s / 2
+        } else {
+            (s / 2 + 1) % m
+        }
+    };
+    let snormal = |s: usize| {
+        let e = s / 2;
+        sub(pf[(e + 1) % m], pf[e])
+    };
+    let mut recipes: Vec<(Recipe, (f64, f64))> = Vec::new();
+    let ns = 2 * m;
+    for i in 0..ns {
+        for j in i + 1..ns {
+            let (n1, n2) = (snormal(i), snormal(j));
+            let (p1, p2) = (pf[sv(i)], pf[sv(j)]);
+            let c1 = dot(n1, p1);
+            let c2 = dot(n2, p2);
+            let det = n1.0 * n2.1 - n1.1 * n2.0;
+            if det.abs() <= 1e-12 * dot(n1, n1).sqrt() * dot(n2, n2).sqrt() {
+                continue;
+            }
+            let x = (c1 * n2.1 - n1.1 * c2) / det;
+            let y = (n1.0 * c2 - c1 * n2.0) / det;
+            recipes.push((Recipe::Lines(i, j), (x, y)));
+        }
+    }
+    for s in 0..ns {
+        let v = sv(s);
+        let n = snormal(s);
+        let d = (-n.1, n.0);
+        let d2 = dot(d, d);
+        let prev = (v + m - 1) % m;
+        let next = (v + 1) % m;
+        for (u, w) in [(prev, v), (v, next)] {
+            let sx = sub(pf[v], pf[u]);
+            let sw = sub(pf[v], pf[w]);
+            let t = -dot((sx.0 + sw.0, sx.1 + sw.1), d) / d2;
+            if t.abs() > 1e-12 {
+                recipes.push((
+                    Recipe::LineCircle(s, v, u, w),
+                    (pf[v].0 + t * d.0, pf[v].1 + t * d.1),
+                ));
+            }
+        }
+    }
+    for i in 0..m {
+        let a = pf[(i + m - 1) % m];
+        let b = pf[(i + 1) % m];
+        let e = sub(b, a);
+        let t = dot(sub(pf[i], a), e) / dot(e, e);
+        recipes.push((Recipe::Foot(i), (a.0 + t * e.0, a.1 + t * e.1)));
+    }
+    recipes
+}
+
+/// Candidates for a fan centre of the CCW polygon `poly` (algorithms.md §2.3): vertices of
+/// the arrangement of slab sides and diametral circles that have rational coordinates
+/// (pairwise intersections of slab sides, second intersections of a slab side through a
+/// vertex with a diametral circle through that vertex, feet of each vertex on the line of its
+/// neighbours), screened in floating point; the best `keep` are built exactly, each with its
+/// exact number of fan violations, together with a simple rational snapped into the middle of
+/// the best group. Sorted by (violations, bit size).
+pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
+    let m = poly.len();
+    if m < 3 {
+        return Vec::new();
+    }
+    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
+    let scale = poly_scale(poly);
+    let recipes = center_recipes(&pf);
+    let tol = 1e-9;
+    let mut scored: Vec<(usize, usize)> = recipes
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite())
+        .map(|(k, (_, x))| (violations_f64(*x, &pf, tol), k))
+        .collect();
+    scored.sort();
+    let Some(&(best, _)) = scored.first() else {
+        return Vec::new();
+    };
+    let mut out: Vec<(usize, Point)> = Vec::new();
+    // A simple point inside the best group's cell.
+    let group: Vec<(f64, f64)> = scored
+        .iter()
+        .filter(|s| s.0 == best)
+        .map(|s| recipes[s.1].1)
+        .collect();
+    if group.len() >= 2 {
+        let k = group.len() as f64;
+        let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
+        let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
+        for div in [20.0, 500.0] {
+            if let Some(x) = snap_if(cx, cy, scale / div, &pf, best) {
+                let v = fan_violations(&x, poly);
+                if v <= best {
+                    out.push((v, x));
+                    break;
+                }
+            }
+        }
+    }
+    for (rank, &(fv, k)) in scored.iter().take(keep).enumerate() {
+        // A simple point next to the arrangement vertex (cheap, usually inside its cell).
+        let (fx, fy) = recipes[k].1;
+        if let Some(s) = snap_if(fx, fy, scale / 1000.0, &pf, fv)
+            && !poly.contains(&s)
+        {
+            let v = fan_violations(&s, poly);
+            if v <= fv {
+                out.push((v, s));
+                if rank >= 2 {
+                    continue;
+                }
+            }
+        }
+        if rank >= 2 {
+            continue;
+        }
+        // The exact vertex (right angles where the cell degenerates), for the best two.
+        let x = build_recipe(poly, recipes[k].0);
+        let Some(x) = x else {
+            continue;
+        };
+        if poly.contains(&x) {
+            continue;
+        }
+        out.push((fan_violations(&x, poly), x));
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
+    out.dedup_by(|a, b| a.1 == b.1);
+    out
+}
+
+/// Fan-centre candidates for the CCW polygon `poly` (algorithms.md §2.3), like
+/// [`polygon_center_candidates`] but with cheap snapping: the rational vertices of the
+/// arrangement of slab sides and diametral circles, screened in floating point; the best
+/// `keep` are built exactly, each with its exact violation count, plus simple points snapped
+/// near them and into the middle of the best group. Sorted by (violations, bit size).
+///
+/// Arrangement vertices outside a disk of `need` are dropped before anything is built.
+pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> Vec<(usize, Point)> {
+    let m = poly.len();
+    let mut out: Vec<(usize, Point)> = Vec::new();
+    if m < 3 {
+        return out;
+    }
+    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
+    let scale = (0..m)
+        .map(|i| Point::distance2_f64(&poly[i], &poly[(i + 1) % m]).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    let recipes = center_recipes(&pf);
+    let mut scored: Vec<(usize, usize)> = recipes
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite() && in_all_f(*x, need))
+        .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k))
+        .collect();
+    scored.sort_unstable();
+    let Some(&(best, _)) = scored.first() else {
+        return out;
+    };
+    let group: Vec<(f64, f64)> = scored
+        .iter()
+        .take_while(|s| s.0 == best)
+        .map(|s| recipes[s.1].1)
+        .collect();
+    if group.len() >= 2 {
+        let k = group.len() as f64;
+        let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
+        let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
+        for div in [20.0, 500.0] {
+            if let Some(x) = fast_snap_if(cx, cy, scale / div, &pf, best) {
+                let v = fan_violations(&x, poly);
+                if v <= best {
+                    out.push((v, x));
+                    break;
+                }
+            }
+        }
+    }
+    // Only promising recipes (no worse than the best group, at most one violation) are
+    // turned into exact points: first as a simple point snapped close by (cheap, and simpler
+    // output), and only when no snap keeps the violation count, built exactly (needed where
+    // the feasible cell is a single point, e.g. an exact right angle).
+    let limit = best.max(1);
+    for &(fv, k) in scored.iter().take(keep) {
+        if fv > limit {
+            break;
+        }
+        let (fx, fy) = recipes[k].1;
+        let mut snapped = false;
+        for div in [50.0, 1000.0, 50000.0] {
+            if let Some(s) = fast_snap_if(fx, fy, scale / div, &pf, fv)
+                && s.bit_size() <= MAX_CANDIDATE_BITS
+            {
+                let v = fan_violations(&s, poly);
+                if v <= fv {
+                    out.push((v, s));
+                    snapped = true;
+                    break;
+                }
+            }
+        }
+        if snapped {
+            continue;
+        }
+        let Some(x) = build_recipe(poly, recipes[k].0) else {
+            continue;
+        };
+        if x.bit_size() > MAX_CANDIDATE_BITS || poly.contains(&x) {
+            continue;
+        }
+        let v = fan_violations(&x, poly);
+        out.push((v, x));
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
+    out.dedup_by(|a, b| a.1 == b.1);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nonobtuse_exact::BigRational;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point::from_i64(x, y)
+    }
+
+    fn rq(n: i64, d: i64) -> BigRational {
+        BigRational::new(n.into(), d.into())
+    }
+
+    /// Every recipe's exact point satisfies the equations that define it: on both slab
+    /// sides; on the slab side and the diametral circle (a right angle); on the neighbours'
+    /// line at a right angle.
+    #[test]
+    fn recipes_build_points_on_their_defining_curves() {
+        let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+        let poly = vec![
+            p(0, 0),
+            Point::new(q(17, 2), q(-1, 3)),
+            p(11, 6),
+            Point::new(q(9, 4), q(29, 5)),
+            p(-2, 3),
+        ];
+        let m = poly.len();
+        let pf: Vec<(f64, f64)> = poly.iter().map(|x| x.to_f64()).collect();
+        let dot =
+            |u: (BigRational, BigRational), v: (BigRational, BigRational)| u.0 * v.0 + u.1 * v.1;
+        let d = |a: &Point, b: &Point| (b.x() - a.x(), b.y() - a.y());
+        // Slab side s: through vertex at(s), normal to edge s / 2.
+        let on_side = |x: &Point, s: usize| {
+            let e = s / 2;
+            let at = if s.is_multiple_of(2) { e } else { (e + 1) % m };
+            dot(d(&poly[at], x), d(&poly[e], &poly[(e + 1) % m])).is_zero()
+        };
+        let mut built = 0;
+        for (r, approx) in center_recipes(&pf) {
+            let Some(x) = build_recipe(&poly, r) else {
+                continue;
+            };
+            built += 1;
+            let (fx, fy) = x.to_f64();
+            assert!(
+                (fx - approx.0).abs() + (fy - approx.1).abs() < 1e-6,
+                "float screen agrees"
+            );
+            match r {
+                Recipe::Lines(i, j) => assert!(on_side(&x, i) && on_side(&x, j)),
+                Recipe::LineCircle(s, _, u, w) => {
+                    assert!(on_side(&x, s));
+                    assert_eq!(angle_at(&poly[u], &x, &poly[w]), AngleClass::Right);
+                }
+                Recipe::Foot(i) => {
+                    let (a, b) = (&poly[(i + m - 1) % m], &poly[(i + 1) % m]);
+                    assert_eq!(orient(a, b, &x), Orientation::Collinear);
+                    assert!(dot(d(&x, &poly[i]), d(a, b)).is_zero());
+                }
+            }
+        }
+        assert!(built > 2 * m, "most recipes are non-degenerate: {built}");
+    }
+
+    #[test]
+    fn fan_conditions() {
+        // Unit square: its centre is a valid fan centre (four right isosceles triangles).
+        let sq = [p(0, 0), p(2, 0), p(2, 2), p(0, 2)];
+        assert_eq!(fan_violations(&p(1, 1), &sq), 0);
+        // A point near a corner makes obtuse angles.
+        assert!(fan_violations(&Point::new(rq(1, 10), rq(1, 10)), &sq) > 0);
+        let cands = polygon_center_candidates(&sq, 4);
+        assert_eq!(cands[0].0, 0);
+        assert_eq!(fan_violations(&cands[0].1, &sq), 0);
+    }
+
+    #[test]
+    fn obtuse_quad_gets_a_centre() {
+        // Triangle obtuse at q = (5, 1) over ab, plus the apex w below: the quad q a w b.
+        let quad = [p(5, 1), p(0, 0), p(5, -6), p(10, 0)];
+        // reorder CCW: a(0,0), w(5,-6), b(10,0), q(5,1)
+        let ccw = [
+            quad[1].clone(),
+            quad[2].clone(),
+            quad[3].clone(),
+            quad[0].clone(),
+        ];
+        let cands = polygon_center_candidates(&ccw, 8);
+        assert!(!cands.is_empty());
+        for (v, x) in &cands {
+            assert_eq!(*v, fan_violations(x, &ccw));
+        }
+    }
+
+    #[test]
+    fn center_candidates_of_a_square() {
+        let sq = [
+            Point::from_i64(0, 0),
+            Point::from_i64(2, 0),
+            Point::from_i64(2, 2),
+            Point::from_i64(0, 2),
+        ];
+        let c = center_candidates(&sq, 6, &[]);
+        assert_eq!(c[0], (0, Point::from_i64(1, 1)));
+        for (v, x) in &c {
+            assert_eq!(*v, fan_violations(x, &sq));
+        }
+    }
+}

@@ -1,0 +1,500 @@
+//! Owns the search control: an [`Engine`] holds the exact CDT and runs Phase A (greedy
+//! construction until nothing is obtuse, with resets, restarts, prunes, kicks and the LEPP
+//! fallback when stalled) and hands non-obtuse states to Phase B (the
+//! [`Improver`](crate::moves::Improver)), one deterministic step at a time.
+//!
+//! The greedy move and its trial scoring live in [`greedy`], the stalled-state moves
+//! (prunes, kicks, LEPP) in [`stall`]; candidates come from [`crate::candidates::local`] and
+//! the weights of each attempt from [`Strategy`].
+
+mod greedy;
+mod stall;
+#[cfg(test)]
+mod tests;
+
+use nonobtuse_cdt::{Cdt, CdtError, TriId, VertexId};
+use nonobtuse_exact::Point;
+use nonobtuse_model::{Instance, Solution};
+use rand_core::SeedableRng;
+use rand_pcg::Pcg64;
+
+use crate::candidates::local;
+use crate::cost::{cost_of, superseded};
+use crate::geom::MAX_CANDIDATE_BITS;
+use crate::moves::{Improver, MoveOutcome};
+use crate::ortho::is_axis_parallel;
+use crate::rng;
+use crate::strategy::Strategy;
+use crate::warm_start::solution_from_cdt;
+use crate::{Phase, Snapshot};
+
+/// Returns to an attempt's best state before a full restart.
+const MAX_RESETS: u32 = 4;
+
+/// Construction steps between prunes (removals of Steiner points that no longer help).
+/// Every 10 steps took 7 of 8 stalling instances to a non-obtuse state in 10 s, against 4
+/// without pruning; every 5 or 20 steps, pruning only once stalled, or only when the move
+/// cost does not rise all did worse on the hardest ones.
+const PRUNE_EVERY: u64 = 10;
+
+#[derive(Clone)]
+struct Best {
+    obtuse: usize,
+    steiner: usize,
+    solution: Solution,
+}
+
+/// The search state and its bookkeeping.
+pub struct Engine {
+    cdt: Cdt,
+    uid: String,
+    rng: Pcg64,
+    steps: u64,
+    phase: Phase,
+    axis: bool,
+    threat: Vec<u32>,
+    construct_steps: u64,
+    construct_budget: u64,
+    best: Option<Best>,
+    changed: Vec<u32>,
+    finished: bool,
+    /// The initial CDT, for restarts.
+    initial: Cdt,
+    /// Construction attempts started so far (each restart varies the strategy).
+    attempt: u32,
+    /// Fewest obtuse triangles in this attempt, and the construction step it was reached.
+    attempt_min: (usize, u64),
+    n: usize,
+    /// The state with the fewest obtuse triangles in this attempt.
+    attempt_best: Option<Cdt>,
+    /// Returns to `attempt_best` in this attempt.
+    resets: u32,
+    /// Phase B search (remove, merge, triple, cluster moves).
+    improver: Improver,
+    /// Candidates with more bits than this are skipped (scaled with the input's size).
+    bit_cap: u64,
+    /// Use the terminal-edge (LEPP) fallback when stalled. Off on axis-parallel inputs
+    /// without constraints, where the grid candidates do better; with prunes it took the
+    /// last stalling point sets to non-obtuse states (without prunes it hurt them).
+    lepp: bool,
+    /// Obtuse triangles in the CDT of the input.
+    initial_obtuse: usize,
+    /// Per vertex id: the [`Engine::star_signature`] at which a prune last failed to remove
+    /// it (0: none). Removal only depends on the star, so an unchanged star is skipped: on
+    /// large states most Steiner points are far from recent moves.
+    prune_failed: Vec<u64>,
+}
+
+impl Engine {
+    /// Builds the initial CDT.
+    pub fn new(instance: &Instance, seed: u64) -> Result<Engine, CdtError> {
+        Engine::start(instance, seed, None)
+    }
+
+    /// Starts from a given state of `instance` (a warm start, for example
+    /// [`cdt_from_solution`](crate::internals::cdt_from_solution)): construction continues if it has obtuse triangles,
+    /// improvement otherwise. Restarts still go back to the plain CDT of the input.
+    pub fn from_cdt(instance: &Instance, seed: u64, start: Cdt) -> Result<Engine, CdtError> {
+        Engine::start(instance, seed, Some(start))
+    }
+
+    fn start(instance: &Instance, seed: u64, start: Option<Cdt>) -> Result<Engine, CdtError> {
+        let cdt_initial = Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        )?;
+        let cdt = start.unwrap_or_else(|| cdt_initial.clone());
+        let cdt_initial_obtuse = cdt_initial.obtuse_count();
+        let n = instance.points.len() as u64;
+        let mut e = Engine {
+            cdt,
+            uid: instance.uid.clone(),
+            rng: Pcg64::seed_from_u64(seed),
+            steps: 0,
+            phase: Phase::Construct,
+            axis: is_axis_parallel(instance),
+            threat: Vec::new(),
+            construct_steps: 0,
+            construct_budget: 400 * n + 20_000,
+            best: None,
+            changed: Vec::new(),
+            finished: false,
+            initial: cdt_initial,
+            attempt: 0,
+            attempt_min: (usize::MAX, 0),
+            n: n as usize,
+            attempt_best: None,
+            resets: 0,
+            improver: Improver::new(seed ^ 0x9e37_79b9_7f4a_7c15),
+            bit_cap: instance
+                .points
+                .iter()
+                .map(|p| 6 * p.bit_size())
+                .max()
+                .unwrap_or(0)
+                .max(MAX_CANDIDATE_BITS),
+            lepp: !instance.constraints.is_empty() || !is_axis_parallel(instance),
+            initial_obtuse: cdt_initial_obtuse,
+            prune_failed: Vec::new(),
+        };
+        e.record_best();
+        if e.cdt.obtuse_count() == 0 {
+            e.phase = Phase::Improve;
+        }
+        Ok(e)
+    }
+
+    /// Steps done.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Obtuse triangles now.
+    pub fn obtuse(&self) -> usize {
+        self.cdt.obtuse_count()
+    }
+
+    /// Steiner points now.
+    pub fn steiner(&self) -> usize {
+        self.cdt.steiner_count()
+    }
+
+    /// Current phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Nothing left to do.
+    pub fn finished(&self) -> bool {
+        self.finished
+    }
+
+    /// The read-only CDT (for tests and tools).
+    pub fn cdt(&self) -> &Cdt {
+        &self.cdt
+    }
+
+    /// Steiner count of the best non-obtuse state.
+    pub fn best_feasible_steiner(&self) -> Option<usize> {
+        self.best
+            .as_ref()
+            .filter(|b| b.obtuse == 0)
+            .map(|b| b.steiner)
+    }
+
+    /// The best solution so far (without solver meta).
+    pub fn best_solution(&self) -> Option<Solution> {
+        self.best.as_ref().map(|b| b.solution.clone())
+    }
+
+    fn rand_below(&mut self, n: usize) -> usize {
+        rng::below(&mut self.rng, n)
+    }
+
+    fn shuffle<T>(&mut self, v: &mut [T]) {
+        rng::shuffle(&mut self.rng, v)
+    }
+
+    fn max_id(&self) -> usize {
+        let n = self.cdt.num_input();
+        let s = self
+            .cdt
+            .steiner_vertices()
+            .last()
+            .map(|&v| v as usize)
+            .unwrap_or(0);
+        s.max(n.saturating_sub(1))
+    }
+
+    fn record_best(&mut self) {
+        let obtuse = self.cdt.obtuse_count();
+        let steiner = self.cdt.steiner_count();
+        let better = match &self.best {
+            None => true,
+            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner),
+        };
+        if better {
+            let solution = solution_from_cdt(&self.cdt, &self.uid);
+            self.best = Some(Best {
+                obtuse,
+                steiner,
+                solution,
+            });
+        }
+    }
+
+    /// One unit of work.
+    pub fn step(&mut self) {
+        if self.finished {
+            return;
+        }
+        self.steps += 1;
+        match self.phase {
+            Phase::Construct => self.construct_step(),
+            Phase::Improve => self.improve_step(),
+            Phase::Done => self.finished = true,
+        }
+    }
+
+    // ---------------------------------------------------------------- Phase A
+
+    fn targets(&mut self) -> Vec<TriId> {
+        let obt = self.cdt.obtuse_triangles();
+        let mut ns: Vec<TriId> = Vec::new();
+        let mut facing: Vec<TriId> = Vec::new();
+        let mut rest: Vec<TriId> = Vec::new();
+        for &t in &obt {
+            let k = self.cdt.obtuse_corner(t).unwrap_or(0);
+            if self.cdt.is_constrained(t, k) {
+                facing.push(t);
+            } else if !superseded(&self.cdt, t) {
+                ns.push(t);
+            } else {
+                rest.push(t);
+            }
+        }
+        self.shuffle(&mut ns);
+        self.shuffle(&mut facing);
+        self.shuffle(&mut rest);
+        let mut out: Vec<TriId> = Vec::new();
+        let limit = self.strategy().max_targets;
+        facing.truncate(limit / 2);
+        out.extend(facing);
+        let room = limit.saturating_sub(out.len());
+        ns.truncate(room);
+        out.extend(ns);
+        if out.is_empty() {
+            rest.truncate(limit);
+            out = rest;
+        }
+        out
+    }
+
+    fn threat_of(&self, v: VertexId) -> u32 {
+        self.threat.get(v as usize).copied().unwrap_or(0)
+    }
+
+    fn bump_threat(&mut self, v: VertexId) {
+        let i = v as usize;
+        if self.threat.len() <= i {
+            self.threat.resize(i + 1, 0);
+        }
+        self.threat[i] += 1;
+    }
+
+    /// The constructor's candidates for obtuse triangle `t` (see
+    /// [`local::for_construction`]).
+    fn candidates(&self, t: TriId) -> Vec<Point> {
+        let threat = self
+            .cdt
+            .obtuse_corner(t)
+            .map_or(0, |k| self.threat_of(self.cdt.triangle(t)[k as usize]));
+        local::for_construction(&self.cdt, t, threat, self.axis)
+    }
+
+    fn construct_step(&mut self) {
+        self.construct_steps += 1;
+        if self.cdt.obtuse_count() == 0 {
+            self.phase = Phase::Improve;
+            return;
+        }
+        if self.construct_steps > self.construct_budget {
+            self.phase = Phase::Done;
+            self.finished = true;
+            return;
+        }
+        let obt = self.cdt.obtuse_count();
+        if obt < self.attempt_min.0 {
+            self.attempt_min = (obt, self.construct_steps);
+            self.attempt_best = Some(self.cdt.clone());
+        }
+        let stall = 40 + self.n as u64 / 2;
+        if self.construct_steps - self.attempt_min.1 > stall
+            || self.cdt.steiner_count() > 6 * self.n + 100
+        {
+            if self.resets < MAX_RESETS
+                && let Some(best) = self.attempt_best.clone()
+            {
+                // Go back to this attempt's best state and continue with another strategy.
+                self.resets += 1;
+                self.attempt += 1;
+                self.cdt = best;
+                self.threat.clear();
+                self.changed.clear();
+                self.attempt_min.1 = self.construct_steps;
+            } else {
+                self.restart();
+            }
+            return;
+        }
+        let since_best = self.construct_steps - self.attempt_min.1;
+        if self.lepp {
+            // Stalled: every other step refines at the terminal edge of an obtuse
+            // triangle's longest-edge path instead of the greedy move.
+            if since_best > stall / 3 && self.construct_steps.is_multiple_of(2) && self.lepp_step()
+            {
+                return;
+            }
+        }
+        if since_best > stall / 3 && self.construct_steps % 3 == 1 && self.kick() {
+            return;
+        }
+        // On axis-parallel inputs only once stalled: grid points that look redundant now
+        // are often needed later (pruning them always cost 5 points on the 13 ortho
+        // instances).
+        let prune_now = !self.axis || since_best > stall / 3;
+        if prune_now && self.construct_steps.is_multiple_of(PRUNE_EVERY) && self.prune() > 0 {
+            return;
+        }
+        let targets = self.targets();
+        self.greedy_move(&targets);
+    }
+
+    /// The weights of the current construction attempt.
+    fn strategy(&self) -> Strategy {
+        Strategy::for_attempt(self.attempt, self.axis)
+    }
+
+    /// Starts a new construction attempt from the initial CDT with the next strategy.
+    fn restart(&mut self) {
+        self.attempt += 1;
+        self.cdt = self.initial.clone();
+        self.threat.clear();
+        self.changed.clear();
+        self.attempt_min = (usize::MAX, self.construct_steps);
+        self.attempt_best = None;
+        self.resets = 0;
+        self.phase = if self.cdt.obtuse_count() == 0 {
+            Phase::Improve
+        } else {
+            Phase::Construct
+        };
+    }
+
+    fn apply(&mut self, p: Point, target_vertex: VertexId) {
+        self.bump_threat(target_vertex);
+        self.changed.clear();
+        match self.cdt.insert(p) {
+            Ok(v) => {
+                self.changed.push(v);
+                self.bump_threat(v);
+                if let Some(t) = self.threat.get_mut(v as usize) {
+                    *t = 0;
+                }
+            }
+            Err(_) => {
+                // Nothing inserted: raise the threat so the next attempt uses fallbacks.
+                self.bump_threat(target_vertex);
+            }
+        }
+        self.record_best();
+        if self.cdt.obtuse_count() == 0 {
+            self.phase = Phase::Improve;
+        }
+    }
+
+    // ---------------------------------------------------------------- Phase B
+
+    fn improve_step(&mut self) {
+        if self.cdt.obtuse_count() > 0 {
+            // Not expected (the improver keeps the state non-obtuse): construct again.
+            self.phase = Phase::Construct;
+            return;
+        }
+        self.changed.clear();
+        match self.improver.step(&mut self.cdt) {
+            MoveOutcome::Improved { .. } | MoveOutcome::Plateau { .. } => self.record_best(),
+            MoveOutcome::Failed { .. } => {}
+            MoveOutcome::Idle => {
+                self.phase = Phase::Done;
+                self.finished = true;
+            }
+        }
+    }
+
+    /// A one-line description of the current state (for debugging tools; see
+    /// [`Engine::obtuse_listing`] for the obtuse triangles).
+    pub fn debug_state(&self) -> String {
+        let bits = self
+            .cdt
+            .steiner_vertices()
+            .iter()
+            .map(|&v| self.cdt.point(v).bit_size())
+            .max()
+            .unwrap_or(0);
+        format!(
+            "phase={:?} steps={} steiner={} obtuse={} cost={:.1} maxbits={} attempt={}",
+            self.phase,
+            self.steps,
+            self.cdt.steiner_count(),
+            self.cdt.obtuse_count(),
+            cost_of(&self.cdt),
+            bits,
+            self.attempt,
+        )
+    }
+
+    /// One line per obtuse region triangle: id, obtuse corner, whether it is superseded,
+    /// which edges are constrained, and its corners in floats (for debugging tools).
+    pub fn obtuse_listing(&self) -> String {
+        let mut out = String::new();
+        for t in self.cdt.obtuse_triangles() {
+            let tri = self.cdt.triangle(t);
+            let k = self.cdt.obtuse_corner(t).unwrap_or(0);
+            out.push_str(&format!(
+                "tri {t} corner {k} sup={} constrained={:?}: {:?}\n",
+                superseded(&self.cdt, t),
+                (0..3u8)
+                    .map(|i| self.cdt.is_constrained(t, i))
+                    .collect::<Vec<_>>(),
+                tri.map(|v| self.cdt.point(v).to_f64())
+            ));
+        }
+        out
+    }
+
+    /// The current triangulation for drawing.
+    pub fn snapshot(&self) -> Snapshot {
+        let max = self.max_id();
+        let mut positions = vec![f64::NAN; 2 * (max + 1)];
+        let n = self.cdt.num_input();
+        let live = (0..n as VertexId).chain(self.cdt.steiner_vertices());
+        for v in live {
+            let (x, y) = self.cdt.point(v).to_f64();
+            positions[2 * v as usize] = x;
+            positions[2 * v as usize + 1] = y;
+        }
+        let mut triangles = Vec::new();
+        let mut obtuse = Vec::new();
+        let mut constrained_edges = Vec::new();
+        for t in self.cdt.region_triangles() {
+            let tri = self.cdt.triangle(t);
+            triangles.extend_from_slice(&tri);
+            obtuse.push(self.cdt.obtuse_corner(t).map(|c| c + 1).unwrap_or(0));
+            for i in 0..3u8 {
+                if self.cdt.is_constrained(t, i) {
+                    let a = tri[(i as usize + 1) % 3];
+                    let b = tri[(i as usize + 2) % 3];
+                    let neighbour_in = self
+                        .cdt
+                        .neighbor(t, i)
+                        .is_some_and(|n| self.cdt.in_region(n));
+                    // each constrained edge once: from the lower id side, or when alone
+                    if !neighbour_in || a < b {
+                        constrained_edges.push(a);
+                        constrained_edges.push(b);
+                    }
+                }
+            }
+        }
+        Snapshot {
+            positions,
+            triangles,
+            obtuse,
+            constrained_edges,
+            num_input: n as u32,
+            changed: self.changed.clone(),
+        }
+    }
+}
