@@ -1,4 +1,5 @@
-//! The move cost of construction and repair (the winners' `eval`, algorithms.md §2.1):
+//! The move cost of construction and repair (the `eval` of the first-place team's
+//! `QualityImprover`, `JacobusTheSecond/nonObtuseTri`):
 //! `#Steiner + 2·#non-superseded + 1.1·#obtuse`, and how a trial insertion is priced
 //! without recounting the whole triangulation.
 

@@ -1,5 +1,5 @@
 //! Disk crossover between two solutions of the same instance (the "SolutionMerger" of the
-//! CG:SHOP 2025 winners, `docs/algorithms.md` §2.5).
+//! CG:SHOP 2025 winners, `JacobusTheSecond/nonObtuseTri`).
 //!
 //! Given the best solution `B` and another solution `J` (or none, for a pure removal), pick a
 //! disk `D` centred at a Steiner point `x` of `B` with radius `|xy|` for another Steiner

@@ -1,7 +1,7 @@
-//! Axis-parallel inputs: detection from the geometry, and Gwamegi's grid insertion
-//! (algorithms.md §1a): cast an axis-parallel ray from the obtuse vertex into its triangle
-//! and put the point on the ray at the median coordinate of the triangle it lands in, so
-//! Steiner points stay on the Hanan grid of the input.
+//! Owns axis-parallel inputs: detection from the geometry, and Gwamegi's grid insertion
+//! (second place, `slothetic/CG2025`): cast an axis-parallel ray from the obtuse vertex into
+//! its triangle and put the point on the ray at the median coordinate of the triangle it
+//! lands in, so Steiner points stay on the Hanan grid of the input.
 
 use nonobtuse_cdt::{Cdt, TriId};
 use nonobtuse_exact::{BigRational, Orientation, Point, orient};

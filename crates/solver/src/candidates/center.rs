@@ -1,5 +1,5 @@
 //! Owns fan centres: the exact polygon-centre conditions of a Steiner point over a CCW
-//! polygon (algorithms.md §2.3), the rational vertices of their arrangement ([`Recipe`]s
+//! polygon, the rational vertices of their arrangement ([`Recipe`]s
 //! built in homogeneous integers), and two candidate generators over them, one per phase
 //! ([`polygon_center_candidates`] snaps with [`crate::snap::snap`],
 //! [`center_candidates`] with [`crate::snap::fast_snap`] and disk screens).
@@ -13,7 +13,7 @@ use crate::snap::{fast_snap_if, snap_if};
 
 /// Number of edges of the CCW polygon `poly` at which the fan from `x` fails the
 /// polygon-centre conditions (a) x strictly left, (b) x in the perpendicular slab, (c) x
-/// outside the open diametral disk (algorithms.md §2.3). Zero means the fan is valid and
+/// outside the open diametral disk. Zero means the fan is valid and
 /// non-obtuse.
 pub fn fan_violations(x: &Point, poly: &[Point]) -> usize {
     let m = poly.len();
@@ -162,7 +162,7 @@ pub(crate) fn center_recipes(pf: &[(f64, f64)]) -> Vec<(Recipe, (f64, f64))> {
     recipes
 }
 
-/// Candidates for a fan centre of the CCW polygon `poly` (algorithms.md §2.3): vertices of
+/// Candidates for a fan centre of the CCW polygon `poly`: vertices of
 /// the arrangement of slab sides and diametral circles that have rational coordinates
 /// (pairwise intersections of slab sides, second intersections of a slab side through a
 /// vertex with a diametral circle through that vertex, feet of each vertex on the line of its
@@ -241,7 +241,7 @@ pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Poi
     out
 }
 
-/// Fan-centre candidates for the CCW polygon `poly` (algorithms.md §2.3), like
+/// Fan-centre candidates for the CCW polygon `poly`, like
 /// [`polygon_center_candidates`] but with cheap snapping: the rational vertices of the
 /// arrangement of slab sides and diametral circles, screened in floating point; the best
 /// `keep` are built exactly, each with its exact violation count, plus simple points snapped

@@ -7,7 +7,8 @@
 //!   edges, grid points on axis-parallel inputs, circumcentre, midpoint, centroid), in two
 //!   efforts: the constructor's (threat-driven fallbacks, exact snaps) and the repair's
 //!   (screened against the circumdisks every useful point must lie in);
-//! - [`center`]: fan centres of a polygon (the polygon-centre conditions, algorithms.md §2.3);
+//! - [`center`]: fan centres of a polygon (the first-place team's polygon-centre
+//!   conditions);
 //! - [`segment`]: points on a constrained segment from which a fan over a chain is
 //!   non-obtuse;
 //! - [`hole`]: single points that re-solve a hole left by removed Steiner points.

@@ -9,8 +9,8 @@
 //!   the hole: single points from the exact polygon-centre conditions over the hole's boundary
 //!   polygon (and over each part of it cut by a constraint), simple points on the hole's
 //!   constrained edges, and the local candidates of the obtuse triangles left;
-//! - **cluster** (Gwamegi's destroy-and-repair, §1): delete every Steiner point within
-//!   `r = sqrt(U·w)·d` of a random seed point (d = distance to its nearest Steiner
+//! - **cluster** (Gwamegi's destroy-and-repair, second place, `slothetic/CG2025`): delete
+//!   every Steiner point within `r = sqrt(U·w)·d` of a random seed point (d = distance to its nearest Steiner
 //!   neighbour), then repair with at most k − 1 insertions (greedy while more than two are
 //!   left, then the small search below); `w` starts at 2, grows by 1 after a full round of
 //!   failures and is reset to 2 after a success;
