@@ -36,16 +36,12 @@
 // trace of the same run adds, per long task, the main thread's own CPU time (wall time minus time
 // the thread was descheduled, e.g. by other processes on a shared machine) and what the task did.
 
-import { execFile, spawnSync } from 'node:child_process';
+import { execFile } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
-import { createServer as netServer } from 'node:net';
 import os from 'node:os';
-import { basename, dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { join, resolve } from 'node:path';
 import { preview } from 'vite';
-
-const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+import { ROOT, f0, f1, f2, freePort, geomean, launch, loadInstance, median, readSet, run, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`bench:wasm: ${msg}`);
@@ -101,58 +97,6 @@ function parseArgs(argv) {
   return o;
 }
 
-function readSet(file, dir) {
-  let text;
-  try {
-    text = readFileSync(file, 'utf8');
-  } catch (e) {
-    usage(`cannot read set file ${file}: ${e.message}`);
-  }
-  return text.split('\n')
-    .map((l) => l.split('#')[0].trim())
-    .filter((l) => l !== '')
-    .map((l) => (l.endsWith('.json') || l.includes('/') ? resolve(l) : join(dir, `${l}.instance.json`)));
-}
-
-function loadInstance(path) {
-  let json;
-  try {
-    json = readFileSync(path, 'utf8');
-  } catch (e) {
-    throw new Error(`cannot read instance ${path}: ${e.message}`);
-  }
-  let data;
-  try {
-    data = JSON.parse(json);
-  } catch (e) {
-    throw new Error(`${path}: not JSON: ${e.message}`);
-  }
-  const uid = typeof data.instance_uid === 'string' ? data.instance_uid : basename(path).replace(/\.instance\.json$/, '');
-  const n = Array.isArray(data.points_x) ? data.points_x.length : Number(data.num_points);
-  return { path, json, uid, n };
-}
-
-function run(cmd, args) {
-  console.error(`[bench:wasm] $ ${cmd} ${args.join(' ')}`);
-  const r = spawnSync(cmd, args, { cwd: ROOT, stdio: 'inherit' });
-  if (r.status !== 0) {
-    console.error(`bench:wasm: \`${cmd} ${args.join(' ')}\` failed (exit ${r.status ?? r.signal})`);
-    process.exit(1);
-  }
-}
-
-async function freePort() {
-  return new Promise((res, rej) => {
-    const s = netServer();
-    s.unref();
-    s.on('error', rej);
-    s.listen(0, '127.0.0.1', () => {
-      const { port } = s.address();
-      s.close(() => res(port));
-    });
-  });
-}
-
 /** One native run: `nonobtuse bench FILE --time S --jobs 1 --seed N`, parsing its table row. */
 function nativeRun(cli, inst, o) {
   const args = ['bench', inst.path, '--time', String(o.time), '--jobs', '1', '--seed', String(o.seed)];
@@ -176,39 +120,6 @@ function nativeRun(cli, inst, o) {
         status: get('verified'),
       });
     });
-  });
-}
-
-function median(xs) {
-  const v = xs.filter((x) => x !== null && Number.isFinite(x)).sort((a, b) => a - b);
-  if (v.length === 0) return null;
-  const m = v.length >> 1;
-  return v.length % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
-}
-
-function geomean(xs) {
-  const v = xs.filter((x) => x !== null && Number.isFinite(x) && x > 0);
-  if (v.length === 0) return null;
-  return Math.exp(v.reduce((s, x) => s + Math.log(x), 0) / v.length);
-}
-
-const f0 = (x) => (x === null || x === undefined ? '-' : x.toFixed(0));
-const f1 = (x) => (x === null || x === undefined ? '-' : x.toFixed(1));
-const f2 = (x) => (x === null || x === undefined ? '-' : x.toFixed(2));
-
-function table(head, rows) {
-  const w = head.map((h, i) => Math.max(h.length, ...rows.map((r) => String(r[i]).length)));
-  const line = (r) => r.map((c, i) => (i < 1 ? String(c).padEnd(w[i]) : String(c).padStart(w[i]))).join('  ');
-  console.log(line(head));
-  for (const r of rows) console.log(line(r));
-}
-
-async function launch() {
-  return chromium.launch({
-    executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
   });
 }
 
@@ -416,9 +327,9 @@ function analyseTrace(json) {
 async function main() {
   const o = parseArgs(process.argv.slice(2));
   const asPath = (f) => (f.endsWith('.json') || f.includes('/') ? resolve(f) : join(o.dir, `${f}.instance.json`));
-  const paths = [...o.files.map(asPath), ...(o.set ? readSet(o.set, o.dir) : [])];
   let instances;
   try {
+    const paths = [...o.files.map(asPath), ...(o.set ? readSet(o.set, o.dir) : [])];
     instances = paths.map(loadInstance);
   } catch (e) {
     usage(e.message);

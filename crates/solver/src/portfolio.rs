@@ -16,7 +16,11 @@
 //!
 //! Exchange passes [`Solution`] values only (no shared state), so the same scheme works
 //! across web workers with serialized solutions: a worker needs only [`Worker::report`],
-//! [`Worker::receive`] and its run methods, and the coordinator only [`plan_exchange`].
+//! [`Worker::receive`] and its run methods, and the coordinator only [`plan`]. The browser
+//! does exactly that: each web worker runs one [`Worker`] through the wasm bindings, and the
+//! page's pool asks a worker's wasm module for the [`plan`] of each round. The meta of a
+//! portfolio's solutions is written by [`PortfolioRun::write_meta`], natively and in the
+//! browser.
 //!
 //! **Determinism.** With a step budget ([`PortfolioOptions::max_steps`]) rounds end at fixed
 //! step counts (every [`PortfolioOptions::exchange_steps`] steps of each worker), messages
@@ -29,6 +33,7 @@
 use nonobtuse_model::{Instance, Solution};
 use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
 
 use crate::crossover::{CrossoverOptions, crossover_until};
 use crate::{Clock, HistoryPoint, SOLVER_VERSION, Session, SolverError, SolverOptions};
@@ -90,37 +95,88 @@ pub struct WorkerReport {
     pub finished: bool,
 }
 
-/// Plans the messages after a round from the workers' reports (in worker order). Pure and
-/// deterministic: the coordinator of a browser portfolio can call it with deserialized
-/// reports.
-pub fn plan_exchange(reports: &[WorkerReport]) -> Vec<Message> {
+/// What the coordinator needs of a worker's report to plan an exchange: the count of its
+/// best non-obtuse solution and whether its search has finished. The browser's pool sends
+/// these (deserialized through the wasm bindings) instead of whole solutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ReportSummary {
+    /// Steiner count of the worker's best non-obtuse solution.
+    pub best_steiner: Option<usize>,
+    /// The worker's search has nothing left to do.
+    pub finished: bool,
+}
+
+impl From<&WorkerReport> for ReportSummary {
+    fn from(r: &WorkerReport) -> Self {
+        ReportSummary {
+            best_steiner: r.best_steiner,
+            finished: r.finished,
+        }
+    }
+}
+
+/// The exchange plan for one worker: [`Message`] with the solution named by its worker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "camelCase")]
+pub enum Plan {
+    /// Keep going.
+    Continue,
+    /// Restart from the best solution of worker `from` (after trying a crossover with it).
+    Adopt {
+        /// Index of the worker holding the best non-obtuse solution.
+        from: usize,
+    },
+}
+
+/// The exchange policy (see the module docs), on report summaries in worker order. Pure and
+/// deterministic; the one implementation both the native portfolio and the browser's pool
+/// follow: the holder of the best non-obtuse solution `B` (fewest Steiner points, ties to the
+/// lowest index) continues unless its search finished; every worker with a worse or no
+/// non-obtuse solution, and every finished worker, adopts `B`; workers as good as `B`
+/// continue. Without any non-obtuse solution everybody continues.
+pub fn plan(reports: &[ReportSummary]) -> Vec<Plan> {
     let best = reports
         .iter()
         .enumerate()
         .filter_map(|(i, r)| r.best_steiner.map(|c| (c, i)))
         .min();
     let Some((count, holder)) = best else {
-        return vec![Message::Continue; reports.len()];
+        return vec![Plan::Continue; reports.len()];
     };
-    let b = reports[holder]
-        .best
-        .clone()
-        .expect("a report with a count has a solution");
     reports
         .iter()
         .enumerate()
         .map(|(i, r)| {
             if r.finished || (i != holder && r.best_steiner.is_none_or(|c| c > count)) {
-                Message::Adopt(b.clone())
+                Plan::Adopt { from: holder }
             } else {
-                Message::Continue
+                Plan::Continue
             }
         })
         .collect()
 }
 
-/// SplitMix64 finaliser: the seed of a worker's `k`-th restart.
-fn mix(seed: u64, k: u64) -> u64 {
+/// Plans the messages after a round from the workers' reports (in worker order): [`plan`]
+/// with the adopted solutions filled in.
+pub fn plan_exchange(reports: &[WorkerReport]) -> Vec<Message> {
+    let summaries: Vec<ReportSummary> = reports.iter().map(ReportSummary::from).collect();
+    plan(&summaries)
+        .into_iter()
+        .map(|p| match p {
+            Plan::Continue => Message::Continue,
+            Plan::Adopt { from } => Message::Adopt(
+                reports[from]
+                    .best
+                    .clone()
+                    .expect("a report with a count has a solution"),
+            ),
+        })
+        .collect()
+}
+
+/// The seed of a worker's `k`-th restart (SplitMix64 finaliser of its own seed and `k`): a
+/// restart that reused the worker's seed from the same start would repeat the same search.
+pub fn restart_seed(seed: u64, k: u64) -> u64 {
     let mut z = seed ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
@@ -175,7 +231,7 @@ impl Worker {
             steps_before: 0,
             restarts: 0,
             crossovers: 0,
-            rng: Pcg64::seed_from_u64(mix(seed, u64::MAX)),
+            rng: Pcg64::seed_from_u64(restart_seed(seed, u64::MAX)),
             history: Vec::new(),
             seen: 0,
             pending: Message::Continue,
@@ -221,8 +277,14 @@ impl Worker {
         &self.history
     }
 
-    fn best_steiner(&self) -> Option<usize> {
+    /// Steiner count of the worker's best non-obtuse solution (kept across restarts).
+    pub fn best_steiner(&self) -> Option<usize> {
         self.best.as_ref().map(|s| s.steiner.len())
+    }
+
+    /// Ends the current session (a later restart starts a new one).
+    pub fn stop(&mut self) {
+        self.session.stop();
     }
 
     /// Takes new session history entries into the worker's history and best. `now_ms` is
@@ -325,7 +387,7 @@ impl Worker {
     pub fn report(&self) -> WorkerReport {
         WorkerReport {
             best_steiner: self.best_steiner(),
-            best: self.best.clone().or_else(|| self.session.best_solution()),
+            best: self.best_solution(),
             finished: self.finished(),
         }
     }
@@ -336,9 +398,22 @@ impl Worker {
         self.pending = message;
     }
 
+    /// Acts on the queued message now, crossovers stopping when `clock` reaches `stop_ms`:
+    /// for drivers that run the worker in short slices (the browser), so that a crossover
+    /// gets its own budget instead of a share of one slice.
+    pub fn act(&mut self, clock: &dyn Clock, origin_ms: f64, stop_ms: f64) {
+        self.handle_pending(clock, origin_ms, stop_ms);
+    }
+
+    /// The worker's best non-obtuse solution so far (kept across restarts), else the
+    /// current session's best (least obtuse) state.
+    pub fn best_solution(&self) -> Option<Solution> {
+        self.best.clone().or_else(|| self.session.best_solution())
+    }
+
     fn restart_from(&mut self, start: &Solution) {
         self.restarts += 1;
-        let seed = mix(self.seed, self.restarts);
+        let seed = restart_seed(self.seed, self.restarts);
         if let Ok(s) = Session::from_solution(&self.instance, start, session_options(seed)) {
             self.steps_before = self.steps() + 1;
             self.session = s;
@@ -574,47 +649,127 @@ impl Portfolio {
                 (0, reports.first()?.best.clone()?)
             }
         };
-        use serde_json::Value;
         let o = &self.options;
-        let m = &mut sol.meta;
-        m.clear();
-        m.insert("solver".into(), Value::from(SOLVER_VERSION));
-        m.insert("seed".into(), Value::from(o.seed));
-        m.insert(
+        PortfolioRun {
+            seed: o.seed,
+            seeds: self.workers.iter().map(Worker::seed).collect(),
+            time_limit_ms: o.time_limit_ms,
+            max_steps: o.max_steps,
+            exchange: match o.max_steps {
+                Some(_) => Exchange::Steps(o.exchange_steps),
+                None => Exchange::Ms(o.exchange_ms),
+            },
+            crossover: o.crossover,
+            steps: self.total_steps(),
+            rounds: self.rounds,
+            found_by_worker: index,
+            restarts: self.workers.iter().map(Worker::restarts).sum(),
+            crossovers: self.workers.iter().map(Worker::crossovers).sum(),
+            warm_start_steiner: self.warm_start,
+        }
+        .write_meta(&mut sol.meta);
+        Some(sol)
+    }
+}
+
+/// When a portfolio's workers exchange solutions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Exchange {
+    /// Every so many steps of each worker (deterministic).
+    Steps(u64),
+    /// Every so many milliseconds of wall time.
+    Ms(f64),
+}
+
+/// A portfolio run as the meta of its solutions records it, so that it can be replayed:
+/// seeds, jobs, budget, exchange period and steps. One writer for the native portfolio and
+/// the browser's (whose pool fills it in from its members).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortfolioRun {
+    /// Seed of worker 0.
+    pub seed: u64,
+    /// Every worker's seed (`jobs` is their number).
+    pub seeds: Vec<u64>,
+    /// Wall-clock budget of the whole run in milliseconds (infinite: none).
+    pub time_limit_ms: f64,
+    /// Step budget per worker, if any.
+    pub max_steps: Option<u64>,
+    /// The exchange period.
+    pub exchange: Exchange,
+    /// Crossovers were tried at exchanges.
+    pub crossover: bool,
+    /// Steps of all workers together.
+    pub steps: u64,
+    /// Exchange rounds done.
+    pub rounds: u64,
+    /// Index of the worker whose solution this is.
+    pub found_by_worker: usize,
+    /// Restarts of all workers together.
+    pub restarts: u64,
+    /// Accepted crossovers of all workers together.
+    pub crossovers: u64,
+    /// Steiner count of the solution the run started from, for a warm start.
+    pub warm_start_steiner: Option<usize>,
+}
+
+impl PortfolioRun {
+    /// Replaces `meta` by the record of a search that ran alone (no exchanges): what `solve`
+    /// without `--jobs` records, solver, seed, jobs, budget, steps (and the warm start).
+    pub fn write_solo_meta(&self, meta: &mut serde_json::Map<String, serde_json::Value>) {
+        use serde_json::Value;
+        meta.clear();
+        meta.insert("solver".into(), Value::from(SOLVER_VERSION));
+        meta.insert("seed".into(), Value::from(self.seed));
+        meta.insert("jobs".into(), Value::from(1));
+        meta.insert("time_limit_ms".into(), Value::from(self.time_limit_ms));
+        meta.insert(
+            "max_steps".into(),
+            self.max_steps.map(Value::from).unwrap_or(Value::Null),
+        );
+        meta.insert("steps".into(), Value::from(self.steps));
+        if let Some(k) = self.warm_start_steiner {
+            meta.insert("warm_start_steiner".into(), Value::from(k));
+        }
+    }
+
+    /// Replaces `meta` by the run's record (an unlimited time budget is `null`: JSON has no
+    /// infinity).
+    pub fn write_meta(&self, meta: &mut serde_json::Map<String, serde_json::Value>) {
+        use serde_json::Value;
+        meta.clear();
+        meta.insert("solver".into(), Value::from(SOLVER_VERSION));
+        meta.insert("seed".into(), Value::from(self.seed));
+        meta.insert(
             "seeds".into(),
             Value::from(
-                self.workers
+                self.seeds
                     .iter()
-                    .map(|w| Value::from(w.seed()))
+                    .map(|&s| Value::from(s))
                     .collect::<Vec<_>>(),
             ),
         );
-        m.insert("jobs".into(), Value::from(self.workers.len()));
-        m.insert("time_limit_ms".into(), Value::from(o.time_limit_ms));
-        m.insert(
-            "max_steps".into(),
-            o.max_steps.map(Value::from).unwrap_or(Value::Null),
-        );
-        if o.max_steps.is_some() {
-            m.insert("exchange_steps".into(), Value::from(o.exchange_steps));
+        meta.insert("jobs".into(), Value::from(self.seeds.len()));
+        if self.time_limit_ms.is_finite() {
+            meta.insert("time_limit_ms".into(), Value::from(self.time_limit_ms));
         } else {
-            m.insert("exchange_ms".into(), Value::from(o.exchange_ms));
+            meta.insert("time_limit_ms".into(), Value::Null);
         }
-        m.insert("crossover".into(), Value::from(o.crossover));
-        m.insert("steps".into(), Value::from(self.total_steps()));
-        m.insert("rounds".into(), Value::from(self.rounds));
-        m.insert("found_by_worker".into(), Value::from(index));
-        m.insert(
-            "restarts".into(),
-            Value::from(self.workers.iter().map(Worker::restarts).sum::<u64>()),
+        meta.insert(
+            "max_steps".into(),
+            self.max_steps.map(Value::from).unwrap_or(Value::Null),
         );
-        m.insert(
-            "crossovers".into(),
-            Value::from(self.workers.iter().map(Worker::crossovers).sum::<u64>()),
-        );
-        if let Some(k) = self.warm_start {
-            m.insert("warm_start_steiner".into(), Value::from(k));
+        match self.exchange {
+            Exchange::Steps(n) => meta.insert("exchange_steps".into(), Value::from(n)),
+            Exchange::Ms(ms) => meta.insert("exchange_ms".into(), Value::from(ms)),
+        };
+        meta.insert("crossover".into(), Value::from(self.crossover));
+        meta.insert("steps".into(), Value::from(self.steps));
+        meta.insert("rounds".into(), Value::from(self.rounds));
+        meta.insert("found_by_worker".into(), Value::from(self.found_by_worker));
+        meta.insert("restarts".into(), Value::from(self.restarts));
+        meta.insert("crossovers".into(), Value::from(self.crossovers));
+        if let Some(k) = self.warm_start_steiner {
+            meta.insert("warm_start_steiner".into(), Value::from(k));
         }
-        Some(sol)
     }
 }

@@ -25,6 +25,8 @@ pub(crate) struct Edge {
     pub v: usize,
     /// Part of the region boundary.
     pub boundary: bool,
+    /// Part of a constraint segment.
+    pub constraint: bool,
 }
 
 /// The graph plus the facts later stages need.
@@ -266,6 +268,7 @@ pub(crate) fn build(inst: &Instance, sol: &Solution, errors: &mut Vec<Issue>) ->
             u: r.from.min(r.to),
             v: r.from.max(r.to),
             boundary: r.boundary,
+            constraint: r.constraint,
         })
         .collect();
     Graph {

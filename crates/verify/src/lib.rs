@@ -8,6 +8,10 @@
 //! segment covered, nothing outside the region, and triangle areas that add up to the region's
 //! area exactly. Every problem is reported, each with indices and a location.
 //!
+//! [`verify_traced`] also returns what a viewer needs of a valid solution: its triangles with
+//! each corner's exact angle class and each edge's kind ([`Triangulation`]), taken from the
+//! same face tracing, so the page never traces faces again.
+//!
 //! This crate depends on `nonobtuse-exact` and `nonobtuse-model` only: the checker shares no
 //! code with the solver it checks.
 //!
@@ -32,16 +36,24 @@ mod graph;
 mod order;
 mod region;
 mod report;
+mod traced;
 
 use nonobtuse_model::{Instance, Solution, validate_instance};
 
 pub use report::{Issue, IssueKind, Location, Report};
+pub use traced::{EdgeKind, Triangulation};
 
 /// Verifies `solution` against `instance`; see the crate docs for what is checked.
 ///
 /// Never panics on bad data: an invalid instance yields `invalid_instance` issues, and
 /// out-of-range indices in the solution are reported, not followed.
 pub fn verify(instance: &Instance, solution: &Solution) -> Report {
+    verify_traced(instance, solution).0
+}
+
+/// [`verify`], plus the solution's triangles when it is valid (`None` otherwise: the faces of
+/// a broken solution are not a triangulation).
+pub fn verify_traced(instance: &Instance, solution: &Solution) -> (Report, Option<Triangulation>) {
     let mut report = Report {
         instance_uid: instance.uid.clone(),
         valid: false,
@@ -61,7 +73,7 @@ pub fn verify(instance: &Instance, solution: &Solution) -> Report {
                 )
             })
             .collect();
-        return report;
+        return (report, None);
     }
     let mut errors = Vec::new();
     if solution.instance_uid != instance.uid {
@@ -82,5 +94,8 @@ pub fn verify(instance: &Instance, solution: &Solution) -> Report {
     report.obtuse = counts.obtuse;
     report.valid = errors.is_empty();
     report.errors = errors;
-    report
+    let traced = report
+        .valid
+        .then(|| traced::triangulation(&g, counts.faces));
+    (report, traced)
 }

@@ -17,6 +17,9 @@ use crate::report::{Issue, IssueKind, issue};
 pub(crate) struct Counts {
     pub triangles: usize,
     pub obtuse: Vec<[usize; 3]>,
+    /// The triangles inside the region (CCW vertex triples, vertex `k`'s angle class at `k`)
+    /// with the face's half-edges (half-edge `k` runs from vertex `k` to vertex `k + 1`).
+    pub faces: Vec<([usize; 3], [AngleClass; 3], [usize; 3])>,
 }
 
 /// Twice the signed area of a face cycle.
@@ -182,6 +185,7 @@ pub(crate) fn check(g: &Graph, f: &Faces, inst: &Instance, errors: &mut Vec<Issu
     let mut counts = Counts {
         triangles: 0,
         obtuse: Vec::new(),
+        faces: Vec::new(),
     };
     let mut is_triangle = vec![false; nf];
     for face in 0..nf {
@@ -246,12 +250,15 @@ pub(crate) fn check(g: &Graph, f: &Faces, inst: &Instance, errors: &mut Vec<Issu
         }
         is_triangle[face] = true;
         counts.triangles += 1;
-        if angle_at(c, a, b) == AngleClass::Obtuse
-            || angle_at(a, b, c) == AngleClass::Obtuse
-            || angle_at(b, c, a) == AngleClass::Obtuse
-        {
+        let angles = [angle_at(c, a, b), angle_at(a, b, c), angle_at(b, c, a)];
+        if angles.contains(&AngleClass::Obtuse) {
             counts.obtuse.push([vs[0], vs[1], vs[2]]);
         }
+        counts.faces.push((
+            [vs[0], vs[1], vs[2]],
+            angles,
+            [cycle[0], cycle[1], cycle[2]],
+        ));
     }
 
     // Edges with no inside face on either side (and not already part of an outside face).

@@ -1,17 +1,29 @@
 // Worker pool for solving jobs, and a promise-based RPC client for parse/verify requests.
 // Both are written against `WorkerLike`, so the scheduling logic is unit-tested without a
-// browser (tests/unit/pool.test.ts).
+// browser (tests/unit/pool.test.ts, portfolio.test.ts).
+//
+// Portfolio groups (spare workers on one job) exchange in rounds, as the native portfolio:
+// every EXCHANGE_INTERVAL_MS each member reports (`report` -> `reported`), the primary's wasm
+// module plans the round (`plan` -> `planned`, Rust `portfolio::plan`), and the members told to
+// adopt restart from the holder's best (`restart`). When all have finished, a worker's wasm
+// module writes the group's steps into the result's meta (`meta`).
 
 import {
-  type BestSummary,
-  EXCHANGE_INTERVAL_MS,
-  compareBest,
-  groupSeeds,
-  isNonObtuse,
-  planExchange,
-  summarize,
-} from './portfolio';
-import type { Control, Pace, Reply, Request, SolveOptions, Verified } from './protocol';
+  type Group,
+  type Slot,
+  groupRun,
+  newGroup,
+  offer,
+  onMemberFinished,
+  onPlanned,
+  onReported,
+  shownBestSteiner,
+  startRound,
+} from './group';
+import { EXCHANGE_INTERVAL_MS, groupSeeds } from './portfolio';
+import type { Control, Pace, Reply, Request, SolveOptions } from './protocol';
+
+export { WorkerRpc } from './rpc';
 
 export interface WorkerLike {
   postMessage(msg: Request): void;
@@ -38,40 +50,6 @@ export interface PoolEvents {
   crashed(jobId: number | undefined, message: string): void;
 }
 
-interface Slot {
-  worker: WorkerLike;
-  jobId: number | undefined;
-  /** the portfolio group of the job (jobs with helpers only) */
-  group?: Group | undefined;
-  /** a helper asked to stop to make room for a queued job */
-  leaving?: boolean;
-  /** the start of the member's last restart: a later best that is worse was posted before the
-   * restart (the warm-started search never falls behind its start) and is not planned on */
-  floor?: BestSummary | undefined;
-}
-
-interface GroupBest {
-  json: string;
-  verified: Verified;
-  summary: BestSummary;
-}
-
-/** A job searched by several workers (portfolio): the first member streams the job's
- * progress; every member's best solution counts. */
-interface Group {
-  id: number;
-  seeds: number[];
-  members: Slot[];
-  primary: Slot;
-  /** latest best per member (undefined until it reports, and after a restart) */
-  reports: Map<Slot, GroupBest | undefined>;
-  best: GroupBest | undefined;
-  /** the primary's `finished` reply, kept until every member has finished */
-  final: Extract<Reply, { type: 'finished' }> | undefined;
-  /** the job failed or was lost: later replies of the members are dropped */
-  dead: boolean;
-}
-
 export interface PoolOptions {
   /** spare workers join running jobs with other seeds and exchange solutions (default off) */
   portfolio?: boolean;
@@ -94,6 +72,8 @@ export class SolverPool {
   private readonly portfolio: boolean;
   private readonly exchangeMs: number;
   private timer: ReturnType<typeof setInterval> | undefined;
+  /** group results waiting for their meta (`meta` requests by job id) */
+  private readonly metas = new Map<number, { slot: Slot; emit: (json: string | undefined) => void }>();
 
   constructor(
     private readonly factory: WorkerFactory,
@@ -186,12 +166,12 @@ export class SolverPool {
     }
   }
 
-  /** One exchange round: every member of every group posts its best (the replies drive
-   * `planExchange`). Runs every `exchangeMs` while a group exists. */
+  /** Starts an exchange round in every group: each member reports its best; once all have,
+   * the Rust plan decides who restarts. Runs every `exchangeMs` while a group exists; a round
+   * still incomplete when the next starts is dropped. */
   exchange(): void {
     for (const g of this.groups.values()) {
-      if (g.dead || g.members.length < 2) continue;
-      for (const m of g.members) if (!m.leaving) m.worker.postMessage({ type: 'report', id: g.id });
+      for (const [m, req] of startRound(g)) m.worker.postMessage(req);
     }
   }
 
@@ -201,6 +181,7 @@ export class SolverPool {
     this.slots.length = 0;
     this.queue.length = 0;
     this.groups.clear();
+    this.metas.clear();
     this.syncTimer();
   }
 
@@ -221,6 +202,7 @@ export class SolverPool {
       this.onCrash(slot, reply.message);
       return;
     }
+    if (this.onMeta(slot, reply)) return;
     if (!('id' in reply) || reply.id !== slot.jobId) return; // stale message of an old job
     const id = slot.jobId;
     if (slot.group) {
@@ -239,19 +221,11 @@ export class SolverPool {
     slot.jobId = undefined;
     slot.group = undefined;
     slot.leaving = false;
-    slot.floor = undefined;
+    slot.member = undefined;
     g.members = g.members.filter((m) => m !== slot);
     g.reports.delete(slot);
     if (g.members.length === 0) this.groups.delete(g.id);
     this.syncTimer();
-  }
-
-  private offer(g: Group, json: string | null, verified: Verified | null): boolean {
-    if (json === null || !verified) return false;
-    const summary = summarize(verified.report);
-    if (g.best && compareBest(summary, g.best.summary) >= 0) return false;
-    g.best = { json, verified, summary };
-    return true;
   }
 
   private onGroupReply(slot: Slot, g: Group, reply: Reply): void {
@@ -262,24 +236,24 @@ export class SolverPool {
     switch (reply.type) {
       case 'progress': {
         if (slot !== g.primary) return;
-        const b = g.best && isNonObtuse(g.best.summary) ? g.best.summary.steiner : null;
-        const own = reply.progress.bestSteiner;
-        const bestSteiner = b !== null && (own === null || b < own) ? b : own;
+        const bestSteiner = shownBestSteiner(g, reply.progress.bestSteiner);
         this.events.reply(g.id, { ...reply, progress: { ...reply.progress, bestSteiner } });
         return;
       }
-      case 'best': {
-        const summary = summarize(reply.verified.report);
-        if (this.offer(g, reply.solutionJson, reply.verified)) {
-          this.events.reply(g.id, { ...reply });
+      case 'reported': {
+        if (reply.best && offer(g, reply.best.solutionJson, reply.best.verified)) {
+          this.events.reply(g.id, { type: 'best', id: g.id, ...reply.best });
         }
-        if (slot.floor && compareBest(summary, slot.floor) > 0) return; // stale: sent before the restart
-        g.reports.set(slot, { json: reply.solutionJson, verified: reply.verified, summary });
-        this.plan(g);
+        const plan = onReported(g, slot, reply);
+        if (plan) g.primary.worker.postMessage(plan);
         return;
       }
+      case 'planned':
+        for (const [m, req] of onPlanned(g, reply)) m.worker.postMessage(req);
+        return;
       case 'finished': {
-        this.offer(g, reply.solutionJson, reply.verified);
+        offer(g, reply.solutionJson, reply.verified);
+        onMemberFinished(g, slot, reply);
         if (slot === g.primary) {
           g.final = reply;
           for (const m of g.members) {
@@ -306,35 +280,48 @@ export class SolverPool {
     }
   }
 
-  /** Emits the group's result once the primary and every helper have finished. */
+  /** Emits the group's result once the primary and every helper have finished, after a
+   * worker's wasm module has written the whole group's run into its meta. */
   private settle(g: Group): void {
     if (!g.final || g.members.length > 0) return;
     const f = g.final;
     g.final = undefined;
     const best = g.best;
-    const own = f.progress.bestSteiner;
-    const b = best && isNonObtuse(best.summary) ? best.summary.steiner : null;
-    const bestSteiner = b !== null && (own === null || b < own) ? b : own;
-    this.events.reply(g.id, {
-      ...f,
-      progress: { ...f.progress, bestSteiner },
-      solutionJson: best ? best.json : f.solutionJson,
-      verified: best ? best.verified : f.verified,
-    });
+    const bestSteiner = shownBestSteiner(g, f.progress.bestSteiner);
+    const emit = (json: string | undefined): void => {
+      this.events.reply(g.id, {
+        ...f,
+        progress: { ...f.progress, bestSteiner },
+        solutionJson: json ?? (best ? best.json : f.solutionJson),
+        verified: best ? best.verified : f.verified,
+      });
+    };
+    const slot = this.slots.find((s) => s.jobId === undefined) ?? this.slots[0];
+    if (!best || !slot) {
+      emit(undefined);
+      return;
+    }
+    this.metas.set(g.id, { slot, emit });
+    slot.worker.postMessage({ type: 'meta', id: g.id, solutionJson: best.json, run: groupRun(g) });
   }
 
-  private plan(g: Group): void {
-    const members = g.members.filter((m) => !m.leaving);
-    const actions = planExchange(members.map((m) => g.reports.get(m)?.summary));
-    actions.forEach((a, i) => {
-      if (a.kind !== 'adopt') return;
-      const from = g.reports.get(members[a.from]!);
-      const to = members[i]!;
-      if (!from) return;
-      g.reports.set(to, undefined);
-      to.floor = from.summary;
-      to.worker.postMessage({ type: 'restart', id: g.id, startJson: from.json });
-    });
+  /** The answer to a `meta` request (also when the worker has moved on to another job). */
+  private onMeta(slot: Slot, reply: Reply): boolean {
+    if (reply.type !== 'meta' && reply.type !== 'error') return false;
+    const m = this.metas.get(reply.id);
+    if (!m || m.slot !== slot || (reply.type === 'error' && slot.jobId === reply.id)) return false;
+    this.metas.delete(reply.id);
+    // A meta that cannot be written (e.g. a foreign start's) leaves the member's own meta.
+    m.emit(reply.type === 'meta' ? reply.solutionJson : undefined);
+    return true;
+  }
+
+  private dropMetas(slot: Slot): void {
+    for (const [id, m] of this.metas) {
+      if (m.slot !== slot) continue;
+      this.metas.delete(id);
+      m.emit(undefined);
+    }
   }
 
   private onCrash(slot: Slot, msg: string): void {
@@ -346,6 +333,7 @@ export class SolverPool {
     const lost = slot.jobId;
     const g = slot.group;
     this.slots[i] = this.spawn();
+    this.dropMetas(slot);
     if (g) {
       this.release(slot, g);
       if (slot === g.primary && !g.dead) {
@@ -364,6 +352,7 @@ export class SolverPool {
 
   private send(slot: Slot, spec: JobSpec, seed: number, seeds: number[] | undefined, live: boolean): void {
     slot.jobId = spec.id;
+    const member = seeds !== undefined ? slot.member : undefined;
     slot.worker.postMessage({
       type: 'solve',
       id: spec.id,
@@ -373,7 +362,7 @@ export class SolverPool {
       paused: spec.paused,
       live,
       ...(spec.startJson !== undefined ? { startJson: spec.startJson } : {}),
-      ...(seeds !== undefined ? { seeds } : {}),
+      ...(seeds !== undefined ? { seeds, member: member ?? 0, exchangeMs: this.exchangeMs || EXCHANGE_INTERVAL_MS } : {}),
     });
   }
 
@@ -406,19 +395,11 @@ export class SolverPool {
         return;
       }
       const seeds = groupSeeds(spec.options.seed, n);
-      const g: Group = {
-        id: spec.id,
-        seeds,
-        members: mine,
-        primary: mine[0]!,
-        reports: new Map(),
-        best: undefined,
-        final: undefined,
-        dead: false,
-      };
+      const g = newGroup(spec.id, seeds, mine);
       this.groups.set(spec.id, g);
       mine.forEach((slot, i) => {
         slot.group = g;
+        slot.member = i;
         this.send(slot, spec, seeds[i]!, seeds, live && i === 0);
       });
     });
@@ -433,68 +414,5 @@ export class SolverPool {
       clearInterval(this.timer);
       this.timer = undefined;
     }
-  }
-}
-
-type Pending = { resolve: (r: Reply) => void; reject: (e: Error) => void };
-
-type Unsent<R> = R extends unknown ? Omit<R, 'id'> : never;
-
-/** Request/response over one worker (parse and verify). A crashed worker is replaced and its
- * pending requests fail with the crash message. */
-export class WorkerRpc {
-  private worker: WorkerLike;
-  private nextId = 1;
-  private readonly pending = new Map<number, Pending>();
-
-  constructor(
-    private readonly factory: WorkerFactory,
-    private readonly onCrashed: (message: string) => void = () => {},
-  ) {
-    this.worker = this.spawn();
-  }
-
-  request(msg: Unsent<Extract<Request, { type: 'parse' | 'verify' }>>): Promise<Reply> {
-    const id = this.nextId++;
-    return new Promise<Reply>((resolve, reject) => {
-      this.pending.set(id, { resolve, reject });
-      this.worker.postMessage({ ...msg, id } as Request);
-    });
-  }
-
-  dispose(): void {
-    this.worker.terminate();
-    for (const p of this.pending.values()) p.reject(new Error('worker disposed'));
-    this.pending.clear();
-  }
-
-  private spawn(): WorkerLike {
-    const w = this.factory();
-    w.onmessage = (ev) => {
-      const reply = ev.data;
-      if (reply.type === 'ready') return;
-      if (reply.type === 'fatal') {
-        this.crash(w, reply.message);
-        return;
-      }
-      const p = this.pending.get(reply.id);
-      if (!p) return;
-      this.pending.delete(reply.id);
-      p.resolve(reply);
-    };
-    w.onerror = (ev) => this.crash(w, ev.message ?? 'worker error');
-    return w;
-  }
-
-  private crash(w: WorkerLike, message: string): void {
-    if (w !== this.worker) return;
-    w.onmessage = null;
-    w.onerror = null;
-    w.terminate();
-    const failed = [...this.pending.values()];
-    this.pending.clear();
-    this.worker = this.spawn();
-    for (const p of failed) p.reject(new Error(message));
-    this.onCrashed(message);
   }
 }

@@ -15,6 +15,7 @@ export interface InstanceDrawing {
 
 export type Phase = 'construct' | 'improve' | 'done';
 
+/** A search's progress (the wasm `Solver`'s; `steps` count all of a member's restarts). */
 export interface Progress {
   phase: Phase;
   steiner: number;
@@ -104,6 +105,39 @@ export interface Pace {
 
 export type Control = 'pause' | 'resume' | 'step' | 'stop';
 
+/** A portfolio member's place in its group (see the wasm `Solver` options). */
+export interface GroupPlace {
+  /** every member's seed, in member order */
+  seeds: number[];
+  /** this member's index in `seeds` */
+  member: number;
+  /** wall-clock period of the pool's exchanges (recorded in meta; a quarter of it may go to a crossover) */
+  exchangeMs: number;
+}
+
+/** What the exchange plan needs of a member (Rust `portfolio::ReportSummary`). */
+export interface MemberSummary {
+  bestSteiner: number | null;
+  finished: boolean;
+}
+
+/** The plan for one member (Rust `portfolio::Plan`). */
+export type ExchangeAction = { kind: 'continue' } | { kind: 'adopt'; from: number };
+
+/** What the pool knows of a finished group, for the meta of its result (wasm `runMeta`). */
+export interface GroupRun {
+  steps: number[];
+  restarts: number[];
+  crossovers: number[];
+  rounds: number;
+}
+
+/** A member's counters, sent with its result. */
+export interface Counters {
+  restarts: number;
+  crossovers: number;
+}
+
 export type Request =
   | { type: 'parse'; id: number; name: string; text: string }
   | { type: 'verify'; id: number; instanceJson: string; solutionJson: string }
@@ -119,12 +153,21 @@ export type Request =
       startJson?: string | undefined;
       /** the seeds of the job's portfolio group when several workers search it (solution meta) */
       seeds?: number[] | undefined;
+      /** this worker's index in `seeds` (default 0) */
+      member?: number | undefined;
+      /** the group's exchange period in ms (default EXCHANGE_INTERVAL_MS of portfolio.ts) */
+      exchangeMs?: number | undefined;
     }
   | { type: 'control'; id: number; action: Control }
-  /** portfolio: post the job's best solution now (a `best` reply, none if there is none yet) */
-  | { type: 'report'; id: number }
-  /** portfolio: continue the job from this better solution (warm start, own seed, rest of the budget) */
+  /** portfolio: post the job's state for exchange round `round` (a `reported` reply) */
+  | { type: 'report'; id: number; round?: number }
+  /** portfolio: continue the job from this better solution (crossover with the member's own
+   * best first, then a warm start with a restart seed derived in Rust; rest of the budget) */
   | { type: 'restart'; id: number; startJson: string }
+  /** portfolio: the Rust exchange plan for these summaries (a `planned` reply; any worker answers) */
+  | { type: 'plan'; id: number; round: number; reports: MemberSummary[] }
+  /** portfolio: the group's result with its whole run in meta (a `meta` reply; any worker answers) */
+  | { type: 'meta'; id: number; solutionJson: string; run: GroupRun }
   | { type: 'pace'; id: number; pace: Pace }
   | { type: 'live'; id: number; live: boolean };
 
@@ -144,13 +187,25 @@ export type Reply =
       solutionJson: string | null;
       verified: Verified | null;
       stopped: boolean;
+      /** portfolio members: restarts and crossovers of the whole search */
+      counters?: Counters | undefined;
     }
   | {
       type: 'best';
       id: number;
       solutionJson: string;
       verified: Verified;
-    };
+    }
+  | {
+      type: 'reported';
+      id: number;
+      round: number;
+      summary: MemberSummary;
+      /** the member's best (non-obtuse if summary.bestSteiner is set), verified */
+      best: { solutionJson: string; verified: Verified } | null;
+    }
+  | { type: 'planned'; id: number; round: number; actions: ExchangeAction[] }
+  | { type: 'meta'; id: number; solutionJson: string };
 
 /** Transferable buffers of a reply (so typed arrays move instead of being copied). */
 export function transferables(reply: Reply): ArrayBuffer[] {
@@ -193,6 +248,9 @@ export function transferables(reply: Reply): ArrayBuffer[] {
     case 'best':
       addVer(reply.verified);
       break;
+    case 'reported':
+      addVer(reply.best?.verified);
+      break;
     default:
       break;
   }
@@ -207,6 +265,10 @@ export const PACES: readonly { label: string; pace: Pace }[] = [
   { label: 'fast (16 ms slices)', pace: { sliceMs: 16, units: 0, delayMs: 0 } },
   { label: 'max (60 ms slices)', pace: { sliceMs: 60, units: 0, delayMs: 0 } },
 ];
+
+/** The app's default speed: "fast". */
+export const DEFAULT_PACE_INDEX = 3;
+export const DEFAULT_PACE: Pace = PACES[DEFAULT_PACE_INDEX]!.pace;
 
 /** Minimum interval between two snapshots posted by a live job (≤ 20 per second). */
 export const SNAPSHOT_INTERVAL_MS = 50;

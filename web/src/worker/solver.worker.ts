@@ -1,10 +1,16 @@
 /// <reference lib="webworker" />
-// The only place where the wasm module runs: instance parsing, exact verification and the
-// search loop. One solving job at a time per worker (the pool guarantees it); parse/verify
-// requests are answered between ticks.
+// The only place where the wasm module runs: instance parsing, exact verification, the search
+// loop, and the portfolio's exchange plan and run meta (both computed in Rust). One solving job
+// at a time per worker (the pool guarantees it); the other requests are answered between slices.
+// The loop yields through a MessageChannel, not setTimeout(0): nested timeouts are clamped to
+// >= 4 ms, a quarter of a 16 ms slice.
 
-import init, { Solver, parseInstance, solverVersion, verifyAndDraw } from '../wasm/nonobtuse_wasm.js';
+import init, { Solver, parseInstance, planExchange, runMeta, solverVersion, verifyAndDraw } from '../wasm/nonobtuse_wasm.js';
+import { CROSSOVER_SHARE, EXCHANGE_INTERVAL_MS } from './portfolio';
 import {
+  type Counters,
+  type ExchangeAction,
+  type GroupPlace,
   type InstanceDrawing,
   type Pace,
   type Progress,
@@ -15,7 +21,6 @@ import {
   shouldPost,
   transferables,
 } from './protocol';
-import { restartSeed, withGroupMeta } from './portfolio';
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -55,21 +60,31 @@ interface Job {
   paused: boolean;
   live: boolean;
   budgetMs: number;
-  seed: number;
-  /** seeds of the portfolio group (recorded in the solution meta), undefined when alone */
-  seeds: number[] | undefined;
-  /** warm restarts so far (each gets a fresh seed, see restartSeed) */
-  restarts: number;
+  /** set when several workers search the job */
+  group: GroupPlace | undefined;
+  /** a group member whose search has nothing left to do: it waits for a restart */
+  exhausted: boolean;
   /** running time before the current run (pauses excluded) */
   activeMs: number;
   /** start of the current run, undefined while paused */
   runningSince: number | undefined;
   lastPost: number;
   timer: ReturnType<typeof setTimeout> | undefined;
+  /** a yield through the channel is pending */
+  yielding: boolean;
   finished: boolean;
 }
 
 let job: Job | undefined;
+
+// Zero-delay yields: a message to ourselves runs after the messages already queued (controls).
+const channel = new MessageChannel();
+channel.port1.onmessage = (): void => {
+  const j = job;
+  if (!j || !j.yielding) return;
+  j.yielding = false;
+  tick(j, false);
+};
 
 function verify(instanceJson: string, solutionJson: string): Verified {
   return verifyAndDraw(instanceJson, solutionJson) as Verified;
@@ -90,11 +105,27 @@ function snapshotOf(j: Job): Snapshot {
 }
 
 function schedule(j: Job): void {
-  if (j.finished || j.paused || j.timer !== undefined) return;
-  j.timer = setTimeout(() => {
-    j.timer = undefined;
-    tick(j, false);
-  }, j.pace.delayMs);
+  if (j.finished || j.paused || j.timer !== undefined || j.yielding) return;
+  if (j.exhausted) {
+    // Nothing to search until a restart arrives; end when the budget is used up.
+    j.timer = setTimeout(
+      () => {
+        j.timer = undefined;
+        if (j.exhausted && !j.paused) finish(j, false);
+      },
+      Math.max(0, j.budgetMs - elapsed(j)),
+    );
+    return;
+  }
+  if (j.pace.delayMs > 0) {
+    j.timer = setTimeout(() => {
+      j.timer = undefined;
+      tick(j, false);
+    }, j.pace.delayMs);
+    return;
+  }
+  j.yielding = true;
+  channel.port2.postMessage(0);
 }
 
 function runOnce(j: Job, single: boolean): Progress {
@@ -118,12 +149,14 @@ function tick(j: Job, single: boolean): void {
     fail(j, err);
     return;
   }
-  if (p.done || elapsed(j) >= j.budgetMs) {
+  if (elapsed(j) >= j.budgetMs || (p.done && j.group === undefined)) {
     finish(j, !p.done);
     return;
   }
+  // A group member that ran out of work stays in the group: the next exchange restarts it.
+  if (p.done) j.exhausted = true;
   const now = performance.now();
-  const decision = shouldPost(now, j.lastPost, j.live, single);
+  const decision = shouldPost(now, j.lastPost, j.live, single || p.done);
   if (decision.post) {
     j.lastPost = now;
     const reply: Reply = { type: 'progress', id: j.id, progress: progressOf(j, p), paused: j.paused };
@@ -133,9 +166,15 @@ function tick(j: Job, single: boolean): void {
   schedule(j);
 }
 
+function clearTimers(j: Job): void {
+  if (j.timer !== undefined) clearTimeout(j.timer);
+  j.timer = undefined;
+  j.yielding = false;
+}
+
 function fail(j: Job, err: unknown): void {
   j.finished = true;
-  if (j.timer !== undefined) clearTimeout(j.timer);
+  clearTimers(j);
   try {
     j.solver.free();
   } catch {
@@ -145,17 +184,16 @@ function fail(j: Job, err: unknown): void {
   post({ type: 'error', id: j.id, message: message(err) });
 }
 
-function bestVerified(j: Job): { json: string; verified: Verified } | null {
-  const raw = j.solver.bestSolutionJson();
-  if (raw === undefined) return null;
-  const json = j.seeds !== undefined && j.seeds.length > 1 ? withGroupMeta(raw, j.seeds) : raw;
-  return { json, verified: verify(j.instanceJson, json) };
+function bestVerified(j: Job): { solutionJson: string; verified: Verified } | null {
+  const json = j.solver.bestSolutionJson();
+  if (json === undefined) return null;
+  return { solutionJson: json, verified: verify(j.instanceJson, json) };
 }
 
 function finish(j: Job, stopped: boolean): void {
   if (j.finished) return;
   j.finished = true;
-  if (j.timer !== undefined) clearTimeout(j.timer);
+  clearTimers(j);
   if (j.runningSince !== undefined) j.activeMs += performance.now() - j.runningSince;
   j.runningSince = undefined;
   try {
@@ -168,9 +206,10 @@ function finish(j: Job, stopped: boolean): void {
       id: j.id,
       progress: { ...p, done: true },
       snapshot,
-      solutionJson: best ? best.json : null,
+      solutionJson: best ? best.solutionJson : null,
       verified: best ? best.verified : null,
       stopped,
+      ...(j.group !== undefined ? { counters: j.solver.counters() as Counters } : {}),
     });
   } catch (err) {
     if (isCrash(err)) crash(err);
@@ -190,170 +229,178 @@ function postPaused(j: Job): void {
     const p = progressOf(j, j.solver.progress() as Progress);
     post({ type: 'progress', id: j.id, progress: p, paused: true, snapshot: snapshotOf(j) });
     const best = bestVerified(j);
-    if (best) post({ type: 'best', id: j.id, solutionJson: best.json, verified: best.verified });
+    if (best) post({ type: 'best', id: j.id, ...best });
   } catch (err) {
     if (isCrash(err)) crash(err);
     fail(j, err);
   }
 }
 
+/** Requests any worker answers, busy or not: they need the wasm module, not a job. */
+function answer(req: Extract<Request, { type: 'parse' | 'verify' | 'plan' | 'meta' }>): void {
+  try {
+    switch (req.type) {
+      case 'parse':
+        post({ type: 'parsed', id: req.id, instance: parseInstance(req.text) as InstanceDrawing });
+        return;
+      case 'verify':
+        post({ type: 'verified', id: req.id, verified: verify(req.instanceJson, req.solutionJson) });
+        return;
+      case 'plan':
+        post({ type: 'planned', id: req.id, round: req.round, actions: planExchange(req.reports) as ExchangeAction[] });
+        return;
+      case 'meta':
+        post({ type: 'meta', id: req.id, solutionJson: runMeta(req.solutionJson, req.run) });
+        return;
+    }
+  } catch (err) {
+    if (isCrash(err)) crash(err);
+    post({ type: 'error', id: req.id, message: message(err) });
+  }
+}
+
+function start(req: Extract<Request, { type: 'solve' }>): void {
+  if (job) {
+    post({ type: 'error', id: req.id, message: `worker is busy with job ${job.id}` });
+    return;
+  }
+  const group: GroupPlace | undefined =
+    req.seeds !== undefined && req.seeds.length > 1
+      ? { seeds: req.seeds, member: req.member ?? 0, exchangeMs: req.exchangeMs ?? EXCHANGE_INTERVAL_MS }
+      : undefined;
+  let solver: Solver;
+  try {
+    const opts = { seed: req.options.seed, timeLimitMs: req.options.timeLimitMs, ...(group ? { group } : {}) };
+    solver =
+      req.startJson !== undefined
+        ? Solver.fromSolution(req.instanceJson, req.startJson, opts)
+        : new Solver(req.instanceJson, opts);
+  } catch (err) {
+    if (isCrash(err)) crash(err);
+    post({ type: 'error', id: req.id, message: message(err) });
+    return;
+  }
+  const j: Job = {
+    id: req.id,
+    solver,
+    instanceJson: req.instanceJson,
+    pace: req.pace,
+    paused: req.paused,
+    live: req.live,
+    budgetMs: req.options.timeLimitMs,
+    group,
+    exhausted: false,
+    activeMs: 0,
+    runningSince: req.paused ? undefined : performance.now(),
+    lastPost: -Infinity,
+    timer: undefined,
+    yielding: false,
+    finished: false,
+  };
+  job = j;
+  if (j.paused) {
+    postPaused(j);
+    return;
+  }
+  // The starting state right away (a warm start shows the solution it continues from).
+  try {
+    const p = progressOf(j, j.solver.progress() as Progress);
+    const reply: Reply = { type: 'progress', id: j.id, progress: p, paused: false };
+    if (j.live) reply.snapshot = snapshotOf(j);
+    j.lastPost = performance.now();
+    post(reply);
+  } catch (err) {
+    if (isCrash(err)) crash(err);
+    fail(j, err);
+    return;
+  }
+  schedule(j);
+}
+
+function control(j: Job, action: Extract<Request, { type: 'control' }>['action']): void {
+  switch (action) {
+    case 'pause':
+      if (j.paused) return;
+      j.paused = true;
+      if (j.runningSince !== undefined) j.activeMs += performance.now() - j.runningSince;
+      j.runningSince = undefined;
+      clearTimers(j);
+      postPaused(j);
+      return;
+    case 'resume':
+      if (!j.paused) return;
+      j.paused = false;
+      j.runningSince = performance.now();
+      schedule(j);
+      return;
+    case 'step':
+      if (j.paused) tick(j, true);
+      return;
+    case 'stop':
+      finish(j, true);
+      return;
+  }
+}
+
 function handle(req: Request): void {
   switch (req.type) {
-    case 'parse': {
-      try {
-        const instance = parseInstance(req.text) as InstanceDrawing;
-        post({ type: 'parsed', id: req.id, instance });
-      } catch (err) {
-        if (isCrash(err)) crash(err);
-        post({ type: 'error', id: req.id, message: message(err) });
-      }
+    case 'parse':
+    case 'verify':
+    case 'plan':
+    case 'meta':
+      answer(req);
       return;
-    }
-    case 'verify': {
-      try {
-        post({ type: 'verified', id: req.id, verified: verify(req.instanceJson, req.solutionJson) });
-      } catch (err) {
-        if (isCrash(err)) crash(err);
-        post({ type: 'error', id: req.id, message: message(err) });
-      }
+    case 'solve':
+      start(req);
       return;
-    }
-    case 'solve': {
-      if (job) {
-        post({ type: 'error', id: req.id, message: `worker is busy with job ${job.id}` });
+  }
+  const j = job;
+  if (!j || j.id !== req.id || j.finished) return; // finished meanwhile: the page has the result
+  try {
+    switch (req.type) {
+      case 'control':
+        control(j, req.action);
+        return;
+      case 'report': {
+        const p = j.solver.progress() as Progress;
+        post({
+          type: 'reported',
+          id: j.id,
+          round: req.round ?? 0,
+          summary: { bestSteiner: p.bestSteiner, finished: p.done },
+          best: bestVerified(j),
+        });
         return;
       }
-      let solver: Solver;
-      try {
-        const opts = { seed: req.options.seed, timeLimitMs: req.options.timeLimitMs };
-        solver =
-          req.startJson !== undefined
-            ? Solver.fromSolution(req.instanceJson, req.startJson, opts)
-            : new Solver(req.instanceJson, opts);
-      } catch (err) {
-        if (isCrash(err)) crash(err);
-        post({ type: 'error', id: req.id, message: message(err) });
-        return;
-      }
-      const j: Job = {
-        id: req.id,
-        solver,
-        instanceJson: req.instanceJson,
-        pace: req.pace,
-        paused: req.paused,
-        live: req.live,
-        budgetMs: req.options.timeLimitMs,
-        seed: req.options.seed,
-        seeds: req.seeds,
-        restarts: 0,
-        activeMs: 0,
-        runningSince: req.paused ? undefined : performance.now(),
-        lastPost: -Infinity,
-        timer: undefined,
-        finished: false,
-      };
-      job = j;
-      if (j.paused) {
-        postPaused(j);
-      } else {
-        // The starting state right away (a warm start shows the solution it continues from).
+      case 'restart': {
+        const exchangeMs = j.group?.exchangeMs ?? EXCHANGE_INTERVAL_MS;
         try {
-          const p = progressOf(j, j.solver.progress() as Progress);
-          const reply: Reply = { type: 'progress', id: j.id, progress: p, paused: false };
-          if (j.live) reply.snapshot = snapshotOf(j);
-          j.lastPost = performance.now();
-          post(reply);
+          j.solver.adopt(req.startJson, exchangeMs * CROSSOVER_SHARE);
         } catch (err) {
-          if (isCrash(err)) crash(err);
-          fail(j, err);
-          return;
+          if (isCrash(err)) throw err;
+          return; // the offered start is unusable: keep the current search
         }
-        schedule(j);
+        if (j.exhausted) {
+          j.exhausted = false;
+          clearTimers(j);
+          schedule(j);
+        }
+        return;
       }
-      return;
-    }
-    case 'control': {
-      const j = job;
-      if (!j || j.id !== req.id) return; // finished meanwhile: the page already has the result
-      switch (req.action) {
-        case 'pause':
-          if (!j.paused) {
-            j.paused = true;
-            if (j.runningSince !== undefined) j.activeMs += performance.now() - j.runningSince;
-            j.runningSince = undefined;
-            if (j.timer !== undefined) clearTimeout(j.timer);
-            j.timer = undefined;
-            postPaused(j);
-          }
-          return;
-        case 'resume':
-          if (j.paused) {
-            j.paused = false;
-            j.runningSince = performance.now();
-            schedule(j);
-          }
-          return;
-        case 'step':
-          if (j.paused) tick(j, true);
-          return;
-        case 'stop':
-          finish(j, true);
-          return;
-      }
-      return;
-    }
-    case 'report': {
-      const j = job;
-      if (!j || j.id !== req.id || j.finished) return;
-      try {
-        const best = bestVerified(j);
-        if (best) post({ type: 'best', id: j.id, solutionJson: best.json, verified: best.verified });
-      } catch (err) {
-        if (isCrash(err)) crash(err);
-        fail(j, err);
-      }
-      return;
-    }
-    case 'restart': {
-      const j = job;
-      if (!j || j.id !== req.id || j.finished) return;
-      let next: Solver;
-      try {
-        const timeLimitMs = Math.max(1, j.budgetMs - elapsed(j));
-        const seed = restartSeed(j.seed, j.restarts + 1);
-        next = Solver.fromSolution(j.instanceJson, req.startJson, { seed, timeLimitMs });
-      } catch (err) {
-        if (isCrash(err)) crash(err);
-        return; // the offered start is unusable: keep the current search
-      }
-      try {
-        j.solver.free();
-      } catch {
-        // ignore
-      }
-      j.solver = next;
-      j.restarts += 1;
-      return;
-    }
-    case 'pace': {
-      if (job && job.id === req.id) job.pace = req.pace;
-      return;
-    }
-    case 'live': {
-      const j = job;
-      if (j && j.id === req.id) {
+      case 'pace':
+        j.pace = req.pace;
+        return;
+      case 'live':
         j.live = req.live;
         if (req.live) {
-          try {
-            const p = progressOf(j, j.solver.progress() as Progress);
-            post({ type: 'progress', id: j.id, progress: p, paused: j.paused, snapshot: snapshotOf(j) });
-          } catch (err) {
-            if (isCrash(err)) crash(err);
-          }
+          const p = progressOf(j, j.solver.progress() as Progress);
+          post({ type: 'progress', id: j.id, progress: p, paused: j.paused, snapshot: snapshotOf(j) });
         }
-      }
-      return;
+        return;
     }
+  } catch (err) {
+    if (isCrash(err)) crash(err);
+    fail(j, err);
   }
 }
 
