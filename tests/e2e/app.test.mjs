@@ -162,6 +162,70 @@ async function inkAtLeast(min, what) {
   assert.fail(`${what}: canvas ink ${ink} <= ${min}`);
 }
 
+/** A page in a fresh browser context (its own storage), with its console errors collected. */
+async function freshPage(viewport = { width: 1400, height: 860 }, extra = {}) {
+  const context = await browser.newContext({ acceptDownloads: true, viewport, ...extra });
+  const p = await context.newPage();
+  const errors = [];
+  p.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
+  p.on('pageerror', (err) => errors.push(err.message));
+  return { page: p, errors, close: () => context.close() };
+}
+
+async function engineReady(p) {
+  await p.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
+}
+
+/** Drops files on page `p` (like dropFiles, for another page). */
+async function dropOn(p, files) {
+  const payload = files.map((f) => ({
+    name: f.name,
+    b64: Buffer.from(typeof f.data === 'string' ? strToU8(f.data) : f.data).toString('base64'),
+  }));
+  const dt = await p.evaluateHandle((list) => {
+    const dt = new DataTransfer();
+    for (const f of list) {
+      const bin = atob(f.b64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      dt.items.add(new File([bytes], f.name));
+    }
+    return dt;
+  }, payload);
+  await p.dispatchEvent('#drop', 'drop', { dataTransfer: dt });
+}
+
+/** Downloads the kept solution of the selected instance and returns its exact text. */
+async function downloadText(p, selector = '#download') {
+  const [dl] = await Promise.all([p.waitForEvent('download'), p.click(selector)]);
+  const file = join(scratch, `${Date.now()}-${dl.suggestedFilename()}`);
+  await dl.saveAs(file);
+  return { text: readFileSync(file, 'utf8'), file, name: dl.suggestedFilename() };
+}
+
+/** Waits until page `p`'s canvas has ink (any drawing). */
+async function inkOf(p) {
+  for (let i = 0; i < 30; i++) {
+    const png = await p.locator('#canvas').screenshot();
+    const ink = await p.evaluate(async (b64) => {
+      const bin = atob(b64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      const img = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+      const c = new OffscreenCanvas(img.width, img.height);
+      const ctx = c.getContext('2d');
+      ctx.drawImage(img, 0, 0);
+      const d = ctx.getImageData(0, 0, img.width, img.height).data;
+      let n = 0;
+      for (let k = 0; k < d.length; k += 16) if (Math.abs(d[k] - d[0]) + Math.abs(d[k + 1] - d[1]) + Math.abs(d[k + 2] - d[2]) > 40) n++;
+      return n / (d.length / 16);
+    }, png.toString('base64'));
+    if (ink > 0.001) return ink;
+    await p.waitForTimeout(100);
+  }
+  assert.fail('the canvas stays empty');
+}
+
 async function frames() {
   return Number((await page.getAttribute('#canvas', 'data-frames')) ?? 0);
 }
@@ -313,7 +377,12 @@ describe('nonobtuse web app', () => {
 
   test('a broken solution lists its errors, marks them and zooms on click', async () => {
     await dropFiles([{ name: 'tiny_square_4.crossing.solution.json', data: fixture('tiny_square_4.crossing.solution.json') }]);
-    await page.waitForSelector('#verdict[data-state="invalid"]');
+    await page.waitForSelector('#other[data-state="invalid"]');
+    // The invalid file is drawn with its errors, but the kept (downloadable) solution stays the valid one.
+    assert.equal(await page.getAttribute('#verdict', 'data-state'), 'verified');
+    assert.match(await page.textContent('#verdict'), /file tiny_square_4\.solution\.json/);
+    assert.equal(await page.getAttribute('#canvas', 'data-shown'), 'other');
+    assert.match(await page.textContent('#view-sub'), /not kept: file tiny_square_4\.crossing\.solution\.json .* invalid/);
     const items = await page.$$eval('#issues li', (l) => l.map((x) => x.textContent));
     assert.ok(items.length >= 1, 'at least one error is listed');
     assert.ok(items.some((t) => /cross/i.test(t)), `an error mentions the crossing: ${items.join(' | ')}`);
@@ -339,6 +408,13 @@ describe('nonobtuse web app', () => {
     const msgs = await messages();
     const find = (name) => msgs.find((m) => m.startsWith(`${name}:`));
     assert.match(find('malformed.instance.json') ?? '', /invalid instance: .+/);
+    assert.doesNotMatch(find('malformed.instance.json') ?? '', /invalid instance: invalid instance/);
+    // Load errors are also shown at the top of the panel, not only in the messages below the fold.
+    await page.waitForSelector('#alerts:not([hidden])');
+    const alerts = await page.textContent('#alerts');
+    for (const n of ['malformed.instance.json', 'truncated.json', 'photo.png', 'package.json']) assert.ok(alerts.includes(n), `${n} in the alert: ${alerts}`);
+    const box = await page.locator('#alerts').boundingBox();
+    assert.ok(box && box.y + box.height <= 860, `the alert is on screen (${JSON.stringify(box)})`);
     assert.match(find('truncated.json') ?? '', /not valid JSON/);
     assert.match(find('photo.png') ?? '', /UTF-8|JSON/);
     assert.match(find('package.json') ?? '', /neither/);
@@ -407,8 +483,10 @@ describe('nonobtuse web app', () => {
     await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"][data-status="running"]');
     await page.selectOption('#speed', { index: 4 });
     await page.click('#stop');
-    await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"][data-status="verified"]', { timeout: 60_000 });
-    assert.match(await page.textContent('#verdict'), /verified/);
+    await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"]:is([data-status="verified"], [data-status="obtuse"])', { timeout: 60_000 });
+    // The verdict names the kept solution with the right words for its state.
+    const state = await page.getAttribute('#verdict', 'data-state');
+    assert.match(await page.textContent('#verdict'), state === 'verified' ? /verified, non-obtuse/ : /valid but obtuse/);
   });
 
   test('a dropped verified solution seeds the solver (warm start) and the result is verified', async () => {
@@ -417,9 +495,12 @@ describe('nonobtuse web app', () => {
     const file = JSON.parse(fixture(name));
     const steiner = file.steiner_points_x.length;
     await dropFiles([{ name, data: fixture(name) }]);
-    await page.waitForFunction((n) => document.getElementById('verdict')?.textContent?.includes(`(${n})`), name);
-    assert.equal(await page.getAttribute('#verdict', 'data-state'), 'verified');
-    assert.match(await page.textContent('#verdict'), new RegExp(`0 obtuse · ${steiner} Steiner`));
+    await page.waitForFunction((n) => [...document.querySelectorAll('#messages li')].some((li) => li.textContent?.startsWith(`${n}:`)), name);
+    // The file is kept if it beats the earlier run; otherwise it is offered separately: show it.
+    const kept = (await page.getAttribute('#verdict', 'data-source')) === `file ${name}`;
+    if (!kept) await page.click('#show-other');
+    await page.waitForSelector('#canvas[data-shown="' + (kept ? 'kept' : 'other') + '"]');
+    assert.match(await page.textContent('#view-sub'), new RegExp(`file ${name.replace(/\./g, '\\.')} · #obtuse 0 · #Steiner ${steiner}`));
     await page.fill('#budget', '2');
     await page.selectOption('#speed', { index: 3 });
     await page.click('#improve');
@@ -460,11 +541,12 @@ describe('nonobtuse web app', () => {
     const over = await page.$$eval('#histogram .hbar.over.nonzero', (b) => b.length);
     assert.equal(obtuse > 0, over > 0, `obtuse ${obtuse}, non-empty > 90° bins ${over}`);
     await page.click('#stop');
-    await page.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"], #instances li[data-uid="${uid}"][data-status="failed"]`, { timeout: 60_000 });
+    await page.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="verified"], [data-status="obtuse"], [data-status="failed"])`, { timeout: 60_000 });
   });
 
   test('a zip of three instances is solved on the pool and downloaded as a zip of three verified solutions', async () => {
-    // A fresh page: the three instances come only from the zip.
+    // A fresh page: the three instances come only from the zip (remove all also forgets the stored copies).
+    await page.click('#remove-all');
     await page.reload();
     await page.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
     const zip = zipSync(Object.fromEntries(CHALLENGE.map((n) => [`batch/${n}`, strToU8(fixture(n))])));
@@ -535,10 +617,9 @@ describe('nonobtuse web app', () => {
   });
 
   test('without OffscreenCanvas (?render=main) the main thread draws the same view', async () => {
-    const other = await page.context().newPage();
-    const errors = [];
-    other.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
-    other.on('pageerror', (err) => errors.push(err.message));
+    const fresh = await freshPage();
+    const other = fresh.page;
+    const errors = fresh.errors;
     try {
       await other.goto(`${baseUrl}?render=main`);
       await other.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
@@ -559,15 +640,14 @@ describe('nonobtuse web app', () => {
       assert.ok(ink > 0.001, `the fallback drew the triangulation (ink ${ink})`);
       assert.deepEqual(errors, []);
     } finally {
-      await other.close();
+      await fresh.close();
     }
   });
 
   test('with 2 workers (?workers=2) one instance is searched by both seeds; the download is verified and its meta lists them', async () => {
-    const other = await page.context().newPage();
-    const errors = [];
-    other.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
-    other.on('pageerror', (err) => errors.push(err.message));
+    const fresh = await freshPage();
+    const other = fresh.page;
+    const errors = fresh.errors;
     try {
       await other.goto(`${baseUrl}?workers=2`);
       await other.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
@@ -593,9 +673,269 @@ describe('nonobtuse web app', () => {
       cliVerify(join(FIX, CHALLENGE[1]), file);
       assert.deepEqual(errors, []);
     } finally {
-      await other.close();
+      await fresh.close();
     }
   });
+
+  test('one source of truth: a stop mid-construction is "valid but obtuse", a better file is kept, a worse restart never replaces it, and the download is the kept bytes', async () => {
+    const uid = 'point-set_10_c04b0024';
+    const fresh = await freshPage();
+    const p = fresh.page;
+    try {
+      await p.goto(baseUrl);
+      await engineReady(p);
+      await dropOn(p, [{ name: CHALLENGE[1], data: fixture(CHALLENGE[1]) }]);
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      // Run 1: slow pace, stopped after its first moves, still in construction.
+      await p.fill('#budget', '30');
+      await p.selectOption('#speed', { index: 0 });
+      await p.click('#start');
+      await p.waitForFunction(() => Number(document.getElementById('canvas')?.dataset.snapshots) >= 1);
+      await p.click('#stop');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="obtuse"], [data-status="verified"])`, { timeout: 60_000 });
+      const status1 = await p.getAttribute(`#instances li[data-uid="${uid}"]`, 'data-status');
+      assert.equal(status1, 'obtuse', 'stopped during construction: obtuse triangles remain');
+      assert.equal(await p.getAttribute('#verdict', 'data-state'), 'obtuse');
+      const v1 = await p.textContent('#verdict');
+      assert.match(v1, /valid but obtuse \(run 1 /);
+      assert.doesNotMatch(v1, /✓|verified/);
+      const log1 = (await p.$$eval('#messages li', (l) => l.map((x) => x.textContent))).find((t) => t.includes('run 1 stopped'));
+      assert.match(log1, /valid but obtuse: [1-9]\d* obtuse/);
+      assert.doesNotMatch(log1, /verified/);
+      // A valid non-obtuse file beats it: it becomes the kept solution, and Download gives exactly its bytes.
+      const name = `${uid}.solution.json`;
+      await dropOn(p, [{ name, data: fixture(name) }]);
+      await p.waitForSelector(`#verdict[data-state="verified"][data-source="file ${name}"]`);
+      assert.equal((await downloadText(p)).text, fixture(name));
+      // Run 2, again stopped early: worse (obtuse), so it is offered separately and the download does not change.
+      await p.click('#start');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="running"]`);
+      await p.waitForFunction(() => Number(document.getElementById('canvas')?.dataset.snapshots) >= 2);
+      await p.click('#pause');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="paused"]`);
+      await p.click('#step');
+      // While paused after a step, the panel and the canvas badge show the same live state.
+      await p.waitForFunction(() => {
+        const sub = document.getElementById('view-sub')?.textContent ?? '';
+        const m = /#Steiner (\d+)/.exec(sub);
+        return m && document.getElementById('s-steiner')?.textContent === m[1] && /run 2 \(paused\)/.test(sub);
+      });
+      assert.equal(await p.textContent('#s-source'), 'run 2 (paused)');
+      await p.click('#stop');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="obtuse"], [data-status="verified"])`, { timeout: 60_000 });
+      await p.waitForSelector('#other:not([hidden])');
+      assert.equal(await p.getAttribute('#verdict', 'data-source'), `file ${name}`);
+      assert.match(await p.textContent('#other-text'), /Not kept \(run 2 /);
+      assert.equal((await downloadText(p)).text, fixture(name), 'the download is still the kept file');
+      // The worse one is there on request, under a name that says so.
+      const other = await downloadText(p, '#download-other');
+      assert.equal(other.name, `${uid}.not-kept.solution.json`);
+      assert.notEqual(other.text, fixture(name));
+      // Run 3 at full speed: the kept solution afterwards is the better of the file and the run.
+      await p.fill('#budget', '2');
+      await p.selectOption('#speed', { index: 4 });
+      await p.click('#start');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="verified"], [data-status="obtuse"])`, { timeout: 60_000 });
+      await p.waitForFunction(() => !/run 3 \(/.test(document.getElementById('s-source')?.textContent ?? ''));
+      const kept = await downloadText(p);
+      const keptReport = cliVerify(join(FIX, CHALLENGE[1]), kept.file);
+      const fileSteiner = JSON.parse(fixture(name)).steiner_points_x.length;
+      assert.equal(keptReport.obtuse_triangles, 0);
+      assert.ok(keptReport.steiner_points <= fileSteiner, `kept ${keptReport.steiner_points} <= file ${fileSteiner}`);
+      assert.equal(Number(await p.getAttribute('#verdict', 'data-steiner')), keptReport.steiner_points, 'the verdict describes the downloaded file');
+      // The plot has the run's history.
+      assert.ok(Number(await p.getAttribute('#plot', 'data-points')) >= 1);
+      assert.notEqual(await p.getAttribute('#plot path.all', 'd'), '');
+      assert.match(await p.textContent('#s-first'), /\d/);
+      // Reload: the instance and the kept solution come back from this browser's storage.
+      await p.reload();
+      await engineReady(p);
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      await p.waitForFunction(() => [...document.querySelectorAll('#messages li')].some((li) => /restored 1 instance and 1 verified solution/.test(li.textContent ?? '')));
+      await p.waitForSelector('#verdict[data-state="verified"]');
+      assert.match(await p.getAttribute('#verdict', 'data-source'), /restored$/);
+      assert.equal((await downloadText(p)).text, kept.text, 'the restored download is the same file');
+      await p.screenshot({ path: join(OUT, 'restored.png') });
+      // Forget it: after the next reload nothing is restored.
+      await p.click('#clear-store');
+      await p.waitForFunction(() => /cleared/.test(document.getElementById('store-status')?.textContent ?? ''));
+      await p.reload();
+      await engineReady(p);
+      await p.waitForTimeout(500);
+      assert.equal(await p.$$eval('#instances li', (l) => l.length), 0);
+      assert.deepEqual(fresh.errors, []);
+    } finally {
+      await fresh.close();
+    }
+  });
+
+  test('bad options are refused with a reason; hover styles and readouts follow the view', async () => {
+    const fresh = await freshPage();
+    const p = fresh.page;
+    try {
+      await p.goto(baseUrl);
+      await engineReady(p);
+      // The empty canvas shows no title box (dark mode showed an empty one).
+      assert.equal(await p.isVisible('.top-left'), false);
+      await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[2])]);
+      const uid = 'simple-polygon-exterior_10_310dc6c7';
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      for (const [budget, seed, re] of [['-5', '1', /budget -5 s must be more than 0 s/], ['0', '1', /budget 0 s/], ['3', '-3', /seed -3 must be a whole number/]]) {
+        await p.fill('#budget', budget);
+        await p.fill('#seed', seed);
+        await p.click('#start');
+        await p.waitForSelector('#options-error:not([hidden])');
+        assert.match(await p.textContent('#options-error'), re);
+        assert.equal(await p.getAttribute(`#instances li[data-uid="${uid}"]`, 'data-status'), 'loaded', 'nothing started');
+      }
+      await p.fill('#budget', '30');
+      await p.fill('#seed', '1');
+      // Paused at the start: the live state has obtuse triangles; hover one of its triangles.
+      await p.click('#step');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="paused"]`);
+      assert.equal(await p.isVisible('#options-error'), false);
+      const box = await p.locator('#canvas').boundingBox();
+      let found = false;
+      for (let fx = 0.3; fx <= 0.7 && !found; fx += 0.1) {
+        for (let fy = 0.3; fy <= 0.7 && !found; fy += 0.1) {
+          await p.mouse.move(box.x + box.width * fx, box.y + box.height * fy);
+          found = await p.waitForSelector('#inspect:not([hidden])', { timeout: 400 }).then(() => true, () => false);
+        }
+      }
+      assert.ok(found, 'a triangle under the pointer');
+      const rows = await p.$$eval('#inspect tr', (r) => r.map((x) => ({ cls: x.dataset.class, classes: x.className, color: getComputedStyle(x.querySelector('.cls')).color, weight: getComputedStyle(x.querySelector('.cls')).fontWeight })));
+      const notObtuse = rows.filter((r) => r.cls === 'not obtuse');
+      assert.ok(notObtuse.length >= 2, JSON.stringify(rows));
+      for (const r of notObtuse) {
+        assert.ok(!r.classes.split(' ').includes('obtuse'), `"not obtuse" is not styled as obtuse: ${r.classes}`);
+        assert.notEqual(Number(r.weight), 600, 'not bold');
+      }
+      // + zooms about the centre: the world point under the still pointer changes at once.
+      const before = await p.textContent('#cursor');
+      await p.evaluate(() => document.activeElement?.blur());
+      await p.keyboard.press('+');
+      await p.waitForFunction((b) => document.getElementById('cursor')?.textContent !== b, before, { timeout: 2000 });
+      await p.keyboard.press('x');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]:not([data-status="paused"])`, { timeout: 60_000 });
+      assert.deepEqual(fresh.errors, []);
+    } finally {
+      await fresh.close();
+    }
+  });
+
+  test('caps: a zip bomb, an oversized file and a crafted uid get clear handling; the page keeps working', async () => {
+    const fresh = await freshPage();
+    const p = fresh.page;
+    try {
+      await p.goto(baseUrl);
+      await engineReady(p);
+      // A zip whose directory says 5 × 60 MiB: refused before anything is inflated.
+      const z = zipSync(Object.fromEntries([0, 1, 2, 3, 4].map((i) => [`e${i}.json`, strToU8('{}')])));
+      const v = new DataView(z.buffer, z.byteOffset, z.byteLength);
+      for (let i = 0; i + 46 <= z.length; i++) if (v.getUint32(i, true) === 0x02014b50) v.setUint32(i + 24, 60 * 1024 * 1024, true);
+      await dropOn(p, [{ name: 'bomb.zip', data: z }]);
+      await p.waitForSelector('#alerts:not([hidden])');
+      assert.match(await p.textContent('#alerts'), /bomb\.zip: refused: .*256 MiB/);
+      // A 65 MiB file is not even read.
+      const big = join(scratch, 'huge.instance.json');
+      writeFileSync(big, Buffer.alloc(65 * 1024 * 1024, 0x20));
+      await p.setInputFiles('#file-input', [big]);
+      await p.waitForFunction(() => /huge\.instance\.json: too large: 65 MiB/.test(document.getElementById('alerts')?.textContent ?? ''));
+      // A crafted uid: the download name stays flat, the JSON keeps the uid, and the rename is said.
+      const crafted = '../../evil/x y';
+      const inst = JSON.parse(fixture('tiny_square_4.instance.json'));
+      inst.instance_uid = crafted;
+      const sol = JSON.parse(fixture('tiny_square_4.solution.json'));
+      sol.instance_uid = crafted;
+      await dropOn(p, [
+        { name: 'crafted.instance.json', data: JSON.stringify(inst) },
+        { name: 'crafted.solution.json', data: JSON.stringify(sol) },
+      ]);
+      await p.waitForSelector('#verdict[data-state="verified"]');
+      const d = await downloadText(p);
+      assert.equal(d.name, '_._evil_x_y.solution.json');
+      assert.ok(!d.name.includes('/') && !d.name.startsWith('.'), d.name);
+      assert.equal(JSON.parse(d.text).instance_uid, crafted);
+      assert.ok((await p.$$eval('#messages li.warn', (l) => l.map((x) => x.textContent))).some((t) => /unsafe in file names/.test(t)));
+      // Still working.
+      await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[0])]);
+      await p.waitForSelector('#instances li[data-uid="ortho_10_d2723dcc"]');
+      assert.deepEqual(fresh.errors, []);
+    } finally {
+      await fresh.close();
+    }
+  });
+
+  for (const [label, viewport] of [['phone 390×844', { width: 390, height: 844 }], ['desktop 1440×900', { width: 1440, height: 900 }]]) {
+    test(`layout on a ${label}: full-width canvas, nothing off-screen; the gallery loads an example without a file`, async () => {
+      const phone = viewport.width < 800;
+      const fresh = await freshPage(viewport, phone ? { hasTouch: true, isMobile: true, deviceScaleFactor: 2 } : {});
+      const p = fresh.page;
+      try {
+        await p.goto(baseUrl);
+        await engineReady(p);
+        // Gallery: an example instance, no file of one's own.
+        await p.selectOption('#gallery', { index: 3 });
+        const example = await p.$eval('#gallery', (s) => s.value);
+        await p.click('#gallery-load');
+        const uid = example.replace('.instance.json', '');
+        await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+        await p.waitForFunction((u) => document.getElementById('canvas')?.dataset.uid === u, uid);
+        const canvas = await p.locator('#canvas').boundingBox();
+        if (phone) {
+          assert.ok(canvas.width >= viewport.width - 40, `canvas is full width (${canvas.width})`);
+          assert.ok(canvas.height >= 300, `canvas is tall enough (${canvas.height})`);
+        } else {
+          assert.ok(canvas.width >= 900 && canvas.height >= 700, `canvas ${canvas.width}×${canvas.height}`);
+        }
+        const overflow = await p.evaluate(() => document.documentElement.scrollWidth);
+        assert.ok(overflow <= viewport.width, `page width ${overflow} <= ${viewport.width}`);
+        // Nothing visible sticks out to the right or left.
+        const off = await p.evaluate((w) => {
+          const out = [];
+          for (const e of document.querySelectorAll('button, select, input, label, .badge, h1, .dropzone, .card, canvas')) {
+            const r = e.getBoundingClientRect();
+            if (r.width === 0 || r.height === 0 || getComputedStyle(e).visibility === 'hidden') continue;
+            if (e.closest('[hidden]')) continue;
+            if (r.right > w + 0.5 || r.left < -0.5) out.push(`${e.tagName}#${e.id}.${e.className} ${r.left}..${r.right}`);
+          }
+          return out;
+        }, viewport.width);
+        assert.deepEqual(off, []);
+        // The canvas toolbar does not cover the drop zone.
+        const tools = await p.locator('.top-right-tools').boundingBox();
+        const drop = await p.locator('#drop').boundingBox();
+        const overlap = !(tools.y >= drop.y + drop.height || drop.y >= tools.y + tools.height || tools.x >= drop.x + drop.width || drop.x >= tools.x + tools.width);
+        assert.equal(overlap, false, 'toolbar and drop zone do not overlap');
+        await inkOf(p);
+        await p.screenshot({ path: join(OUT, `layout-${viewport.width}x${viewport.height}.png`), fullPage: true });
+        if (phone) {
+          // Touch: a one-finger drag pans the view (the exported SVG moves).
+          const cx = canvas.x + canvas.width / 2;
+          const cy = canvas.y + canvas.height / 2;
+          const client = await p.context().newCDPSession(p);
+          const touch = async (type, pts) => client.send('Input.dispatchTouchEvent', { type, touchPoints: pts });
+          await touch('touchStart', [{ x: cx, y: cy }]);
+          await touch('touchMove', [{ x: cx + 60, y: cy }]);
+          await touch('touchEnd', []);
+          // Two fingers spread apart: zoom in.
+          await touch('touchStart', [{ x: cx - 20, y: cy, id: 1 }, { x: cx + 20, y: cy, id: 2 }]);
+          await touch('touchMove', [{ x: cx - 60, y: cy, id: 1 }, { x: cx + 60, y: cy, id: 2 }]);
+          await touch('touchEnd', []);
+          const [dl] = await Promise.all([p.waitForEvent('download'), p.click('#svg')]);
+          const f = join(scratch, 'touch.svg');
+          await dl.saveAs(f);
+          const pts = /<polygon class="boundary" points="([^"]*)"/.exec(readFileSync(f, 'utf8'))[1].split(' ').map((q) => q.split(',').map(Number));
+          const xs = pts.map((q) => q[0]);
+          const width = Math.max(...xs) - Math.min(...xs);
+          assert.ok(width > canvas.width * 1.2, `pinch zoomed in: boundary ${width} px wide in a ${canvas.width} px canvas`);
+        }
+        assert.deepEqual(fresh.errors, []);
+      } finally {
+        await fresh.close();
+      }
+    });
+  }
 
   test('no console errors and no request to another origin', () => {
     assert.deepEqual(problems, []);

@@ -57,9 +57,10 @@ describe('downloadable', () => {
       angles: new Uint8Array(),
       edgeKinds: new Uint8Array(),
     };
-    it1.solution = { json: '{}', verified: { ...verified, report: report(false) } };
+    const origin = { kind: 'file', name: 'f' } as const;
+    it1.kept = { json: '{}', verified: { ...verified, report: report(false) }, origin };
     expect(downloadable(it1)).toBeUndefined();
-    it1.solution = { json: '{"ok":1}', verified: { ...verified, report: report(true) } };
+    it1.kept = { json: '{"ok":1}', verified: { ...verified, report: report(true) }, origin };
     expect(downloadable(it1)?.json).toBe('{"ok":1}');
   });
 });

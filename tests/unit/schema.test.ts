@@ -1,6 +1,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { classify, coordinateToFloat, solutionFileName } from '../../web/src/io/schema';
+import { classify, coordinateToFloat } from '../../web/src/io/schema';
+import { solutionFileName } from '../../web/src/io/names';
 
 const instanceText = readFileSync(new URL('../web-fixtures/point-set_10_c04b0024.instance.json', import.meta.url), 'utf8');
 
@@ -67,5 +68,19 @@ describe('helpers', () => {
     expect(coordinateToFloat(' -7/3 ')).toBeCloseTo(-7 / 3);
     expect(coordinateToFloat('2/-1')).toBe(-2);
     expect(coordinateToFloat('+4975')).toBe(4975);
+  });
+});
+
+describe('instance caps and content type', () => {
+  it('refuses more than 200,000 points with the numbers', () => {
+    const xs = new Array(200_001).fill(0);
+    const c = classify('big.json', JSON.stringify({ instance_uid: 'b', num_points: xs.length, points_x: xs, points_y: xs, region_boundary: [0, 1, 2] }));
+    expect(c.kind).toBe('error');
+    if (c.kind === 'error') expect(c.message).toBe('too many points: 200001 (at most 200000 per instance)');
+  });
+  it('says so when content_type disagrees with the instance fields', () => {
+    const c = classify('i.json', JSON.stringify({ content_type: 'CG_SHOP_2025_Solution', instance_uid: 'a', num_points: 3, points_x: [0, 1, 0], points_y: [0, 0, 1], region_boundary: [0, 1, 2] }));
+    expect(c.kind).toBe('instance');
+    if (c.kind === 'instance') expect(c.warnings?.[0]).toMatch(/"content_type" is "CG_SHOP_2025_Solution", but the file has instance fields/);
   });
 });

@@ -84,3 +84,45 @@ describe('loadSources', () => {
     expect(png?.kind === 'error' && png.message).toMatch(/UTF-8|JSON/);
   });
 });
+
+/** A small zip whose central directory claims `claimed` uncompressed bytes for every entry. */
+function lyingZip(entries: number, claimed: number): Uint8Array {
+  const tree: Record<string, Uint8Array> = {};
+  for (let i = 0; i < entries; i++) tree[`e${i}.json`] = strToU8('{}');
+  const z = zipSync(tree);
+  const v = new DataView(z.buffer, z.byteOffset, z.byteLength);
+  for (let i = 0; i + 46 <= z.length; i++) {
+    if (v.getUint32(i, true) === 0x02014b50) v.setUint32(i + 24, claimed, true);
+  }
+  return z;
+}
+
+describe('caps on hostile input (io/limits.ts)', () => {
+  it('refuses a zip that would inflate past 256 MiB before inflating it', () => {
+    expect(() => readZip('bomb.zip', lyingZip(5, 60 * 1024 * 1024))).toThrow(/refused: .*more than 256 MiB.*zip bomb/);
+  });
+  it('refuses one entry over 64 MiB but reads the others', () => {
+    const z = lyingZip(1, 65 * 1024 * 1024);
+    const r = readZip('big.zip', z);
+    expect(r.entries).toHaveLength(0);
+    expect(r.errors[0]?.message).toMatch(/too large: over 64 MiB/);
+  });
+  it('refuses more than 10,000 entries', () => {
+    expect(() => readZip('many.zip', lyingZip(10_001, 2))).toThrow(/more than 10000 entries/);
+  });
+  it('does not read a JSON file over 64 MiB at all', async () => {
+    let read = false;
+    const big: Source = {
+      name: 'huge.instance.json',
+      size: 65 * 1024 * 1024,
+      bytes: async () => {
+        read = true;
+        return new Uint8Array();
+      },
+    };
+    const [c] = await loadSources([big]);
+    expect(c).toMatchObject({ kind: 'error', name: 'huge.instance.json' });
+    if (c?.kind === 'error') expect(c.message).toMatch(/too large: 65 MiB \(at most 64 MiB per JSON file\)/);
+    expect(read).toBe(false);
+  });
+});

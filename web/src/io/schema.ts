@@ -2,8 +2,10 @@
 // Only the shape is checked here (cheap, on the page); the exact validation of an instance and
 // the verification of a solution happen in the worker (wasm).
 
+import { MAX_JSON_BYTES, MAX_POINTS, mib } from './limits';
+
 export type Classified =
-  | { kind: 'instance'; name: string; uid: string; text: string }
+  | { kind: 'instance'; name: string; uid: string; text: string; warnings?: string[] }
   | { kind: 'solution'; name: string; uid: string; text: string }
   | { kind: 'error'; name: string; message: string };
 
@@ -20,6 +22,10 @@ function missing(obj: Record<string, unknown>, keys: string[]): string[] {
 
 /** Classifies one file by its JSON content (the file name is only used in messages). */
 export function classify(name: string, text: string): Classified {
+  // UTF-16 length is at most the UTF-8 byte count, so this never rejects a file under the cap.
+  if (text.length > MAX_JSON_BYTES) {
+    return { kind: 'error', name, message: `too large: over ${mib(MAX_JSON_BYTES)} of JSON (the cap for one file)` };
+  }
   let value: unknown;
   try {
     value = JSON.parse(text);
@@ -53,18 +59,22 @@ export function classify(name: string, text: string): Classified {
     if (typeof uid !== 'string' || uid === '') {
       return { kind: 'error', name, message: '"instance_uid" must be a non-empty string' };
     }
-    return { kind: 'instance', name, uid, text };
+    const xs = value['points_x'];
+    if (Array.isArray(xs) && xs.length > MAX_POINTS) {
+      return { kind: 'error', name, message: `too many points: ${xs.length} (at most ${MAX_POINTS} per instance)` };
+    }
+    const ct = value['content_type'];
+    const warnings: string[] = [];
+    if (ct !== undefined && ct !== 'CG_SHOP_2025_Instance') {
+      warnings.push(`"content_type" is ${JSON.stringify(ct).slice(0, 60)}, but the file has instance fields; read as an instance`);
+    }
+    return { kind: 'instance', name, uid, text, ...(warnings.length > 0 ? { warnings } : {}) };
   }
   return {
     kind: 'error',
     name,
     message: 'neither a CG:SHOP 2025 instance (points_x, points_y, region_boundary) nor a solution (steiner_points_x, edges)',
   };
-}
-
-/** `<uid>.solution.json`, with characters that are unsafe in file names replaced. */
-export function solutionFileName(uid: string): string {
-  return `${uid.replace(/[^A-Za-z0-9._-]/g, '_')}.solution.json`;
 }
 
 /** Parses a CG:SHOP coordinate (`int | "p/q"` string) to a float, for display only. */

@@ -3,6 +3,7 @@
 // `<name>` entries at the zip root.
 
 import { strToU8, unzipSync, zipSync } from 'fflate';
+import { MAX_JSON_BYTES, MAX_ZIP_ENTRIES, MAX_ZIP_UNCOMPRESSED_BYTES, mib } from './limits';
 
 export interface TextEntry {
   name: string;
@@ -31,22 +32,54 @@ export function isHiddenPath(path: string): boolean {
   return path.split('/').some((seg) => seg.startsWith('.') || seg.startsWith('__'));
 }
 
-/** Reads the JSON entries of a zip archive; throws an Error if it is corrupt. */
+class CapError extends Error {}
+
+/** Reads the JSON entries of a zip archive; throws an Error if it is corrupt or exceeds the
+ * caps (entry count, total uncompressed size: a zip bomb is refused before it is inflated). */
 export function readZip(archiveName: string, bytes: Uint8Array): ZipRead {
   let files: Record<string, Uint8Array>;
+  let entries = 0;
+  let total = 0;
+  const tooBig: string[] = [];
   try {
     files = unzipSync(bytes, {
-      filter: (f) => !f.name.endsWith('/') && !isHiddenPath(f.name) && f.name.toLowerCase().endsWith('.json'),
+      // Called per central-directory entry before anything is inflated.
+      filter: (f) => {
+        entries++;
+        if (entries > MAX_ZIP_ENTRIES) throw new CapError(`the zip has more than ${MAX_ZIP_ENTRIES} entries (the cap)`);
+        const wanted = !f.name.endsWith('/') && !isHiddenPath(f.name) && f.name.toLowerCase().endsWith('.json');
+        if (!wanted) return false;
+        if (f.originalSize > MAX_JSON_BYTES) {
+          tooBig.push(f.name);
+          return false;
+        }
+        total += f.originalSize;
+        if (total > MAX_ZIP_UNCOMPRESSED_BYTES) {
+          throw new CapError(`the zip would inflate to more than ${mib(MAX_ZIP_UNCOMPRESSED_BYTES)} (the cap; a zip bomb?)`);
+        }
+        return true;
+      },
     });
   } catch (err) {
+    if (err instanceof CapError) throw new Error(`refused: ${err.message}`);
     const why = err instanceof Error ? err.message : String(err);
     throw new Error(`not a readable zip archive (${why})`);
   }
   const out: ZipRead = { entries: [], errors: [], skipped: [] };
+  for (const path of tooBig) {
+    out.errors.push({ name: `${archiveName}/${path}`, message: `too large: over ${mib(MAX_JSON_BYTES)} uncompressed (the cap for one file)` });
+  }
+  let inflated = 0;
   for (const path of Object.keys(files).sort()) {
     const data = files[path];
     if (!data) continue;
     const name = `${archiveName}/${path}`;
+    // The sizes in the directory are the archive's word; the inflated bytes are the truth.
+    inflated += data.length;
+    if (data.length > MAX_JSON_BYTES || inflated > MAX_ZIP_UNCOMPRESSED_BYTES) {
+      out.errors.push({ name, message: `too large once inflated (${mib(data.length)}; caps ${mib(MAX_JSON_BYTES)} per file, ${mib(MAX_ZIP_UNCOMPRESSED_BYTES)} per zip)` });
+      continue;
+    }
     try {
       out.entries.push({ name, text: decoder.decode(data) });
     } catch {

@@ -157,6 +157,8 @@ export class Renderer {
   private dpr = 1;
   private fitted = false;
   private viewFrame = 0;
+  /** last pointer position over the canvas (CSS px), to re-read the world point after a camera change */
+  private pointerAt: { x: number; y: number } | undefined;
   /** called with the world coordinates under the pointer (or undefined when it leaves) */
   onPointer: ((x: number, y: number) => void) | undefined;
   onLeave: (() => void) | undefined;
@@ -282,6 +284,11 @@ export class Renderer {
   /** Camera changes are sent at most once per animation frame. */
   private viewChanged(): void {
     this.onView?.();
+    // The pointer did not move but the world under it did (zoom key, fit, resize).
+    if (this.pointerAt) {
+      const w = this.camera.toWorld(screen(this.pointerAt.x, this.pointerAt.y));
+      this.onPointer?.(w.x, w.y);
+    }
     if (this.viewFrame !== 0) return;
     this.viewFrame = requestAnimationFrame(() => {
       this.viewFrame = 0;
@@ -303,30 +310,48 @@ export class Renderer {
 
   private installInput(): void {
     const c = this.canvas;
-    let drag: { x: number; y: number; id: number } | undefined;
+    // Active pointers (mouse: one; touch: one finger pans, two pinch-zoom about their midpoint).
+    const down = new Map<number, { x: number; y: number }>();
+    const mid = (): { x: number; y: number; d: number } => {
+      const ps = [...down.values()];
+      const a = ps[0] ?? { x: 0, y: 0 };
+      const b = ps[1] ?? a;
+      return { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2, d: Math.hypot(a.x - b.x, a.y - b.y) };
+    };
+    let gesture: { x: number; y: number; d: number } | undefined;
     c.addEventListener('pointerdown', (e) => {
-      if (e.button !== 0) return;
-      drag = { x: e.clientX, y: e.clientY, id: e.pointerId };
+      if (e.pointerType === 'mouse' && e.button !== 0) return;
+      down.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      gesture = mid();
       c.setPointerCapture(e.pointerId);
       c.classList.add('dragging');
     });
     c.addEventListener('pointermove', (e) => {
       const r = c.getBoundingClientRect();
-      if (drag && drag.id === e.pointerId) {
-        this.camera.pan(e.clientX - drag.x, e.clientY - drag.y);
-        drag.x = e.clientX;
-        drag.y = e.clientY;
+      const p = down.get(e.pointerId);
+      if (p && gesture) {
+        p.x = e.clientX;
+        p.y = e.clientY;
+        const g = mid();
+        this.camera.pan(g.x - gesture.x, g.y - gesture.y);
+        if (down.size >= 2 && gesture.d > 0 && g.d > 0) {
+          this.camera.zoomAt(screen(g.x - r.left, g.y - r.top), g.d / gesture.d);
+        }
+        gesture = g;
         this.viewChanged();
       }
-      const w = this.camera.toWorld(screen(e.clientX - r.left, e.clientY - r.top));
+      this.pointerAt = { x: e.clientX - r.left, y: e.clientY - r.top };
+      const w = this.camera.toWorld(screen(this.pointerAt.x, this.pointerAt.y));
       this.onPointer?.(w.x, w.y);
     });
-    c.addEventListener('pointerleave', () => this.onLeave?.());
+    c.addEventListener('pointerleave', () => {
+      this.pointerAt = undefined;
+      this.onLeave?.();
+    });
     const end = (e: PointerEvent): void => {
-      if (drag && drag.id === e.pointerId) {
-        drag = undefined;
-        c.classList.remove('dragging');
-      }
+      if (!down.delete(e.pointerId)) return;
+      gesture = down.size > 0 ? mid() : undefined;
+      if (down.size === 0) c.classList.remove('dragging');
     };
     c.addEventListener('pointerup', end);
     c.addEventListener('pointercancel', end);

@@ -3,11 +3,44 @@
 import { bestKnown } from '../data/best_known';
 import type { InstanceDrawing, Issue, Progress, Snapshot, Verified } from '../worker/protocol';
 
-export type Status = 'loaded' | 'queued' | 'running' | 'paused' | 'verified' | 'failed' | 'error';
+export type Status = 'loaded' | 'queued' | 'running' | 'paused' | 'verified' | 'obtuse' | 'failed' | 'error';
 
 export interface Checked {
   json: string;
   verified: Verified;
+}
+
+/** Where a solution came from: a solver run of this page, a dropped file, or this browser's
+ * storage (then `origin` is what it was when it was saved). */
+export type Origin =
+  | { kind: 'run'; run: number; seed: number; budgetMs: number; from?: string | undefined }
+  | { kind: 'file'; name: string };
+
+/** A verified solution and where it came from. */
+export interface Candidate extends Checked {
+  origin: Origin;
+  /** restored from this browser's storage after a reload */
+  restored?: boolean | undefined;
+}
+
+/** One point of the solver's history: the counts at a time of the run. */
+export interface HistoryPoint {
+  ms: number;
+  obtuse: number;
+  steiner: number;
+}
+
+/** The current (or last) solver run of an instance. */
+export interface Run {
+  n: number;
+  jobId: number;
+  seed: number;
+  budgetMs: number;
+  /** label of the solution it was warm-started from */
+  from: string | undefined;
+  /** counts over time (only changes are recorded) */
+  history: HistoryPoint[];
+  firstNonObtuseMs: number | null;
 }
 
 export interface Item {
@@ -18,19 +51,20 @@ export interface Item {
   instanceJson: string;
   drawing: InstanceDrawing;
   status: Status;
-  jobId: number | undefined;
-  budgetMs: number;
+  /** solver runs started so far (run numbers are 1, 2, ...) */
+  runs: number;
+  run: Run | undefined;
   progress: Progress | undefined;
   snapshot: Snapshot | undefined;
   snapshots: number;
-  /** the solver's best solution, verified exactly in the worker */
-  solution: Checked | undefined;
-  /** the last dropped solution file for this instance, verified */
-  imported: (Checked & { name: string }) | undefined;
-  view: 'solver' | 'imported';
+  /** THE solution of this instance: the best valid one seen (non-obtuse first, then fewer
+   * obtuse, then fewer Steiner points). Download, panel and badge all refer to it. */
+  kept: Candidate | undefined;
+  /** the latest result that was not kept (worse, or invalid), offered separately */
+  other: Candidate | undefined;
+  /** which of the two is drawn when no search is active */
+  view: 'kept' | 'other';
   error: string | undefined;
-  /** name of the solution the current search was warm-started from */
-  startedFrom: string | undefined;
 }
 
 export function newItem(key: number, name: string, instanceJson: string, drawing: InstanceDrawing): Item {
@@ -41,22 +75,25 @@ export function newItem(key: number, name: string, instanceJson: string, drawing
     instanceJson,
     drawing,
     status: 'loaded',
-    jobId: undefined,
-    budgetMs: 0,
+    runs: 0,
+    run: undefined,
     progress: undefined,
     snapshot: undefined,
     snapshots: 0,
-    solution: undefined,
-    imported: undefined,
-    view: 'solver',
+    kept: undefined,
+    other: undefined,
+    view: 'kept',
     error: undefined,
-    startedFrom: undefined,
   };
 }
 
-/** A solution may be offered for download only after it passed the exact verifier. */
-export function downloadable(item: Item): Checked | undefined {
-  const s = item.solution;
+export function isActive(item: Item): boolean {
+  return item.status === 'running' || item.status === 'paused' || item.status === 'queued';
+}
+
+/** The only solution ever offered for download: the kept one (it passed the exact verifier). */
+export function downloadable(item: Item): Candidate | undefined {
+  const s = item.kept;
   return s && s.verified.report.valid ? s : undefined;
 }
 
@@ -71,7 +108,9 @@ export function statusLabel(item: Item): string {
     case 'paused':
       return 'paused';
     case 'verified':
-      return 'verified';
+      return 'non-obtuse';
+    case 'obtuse':
+      return 'obtuse';
     case 'failed':
       return 'not verified';
     case 'error':

@@ -195,6 +195,14 @@ export class SolverPool {
     }
   }
 
+  /** Asks a single-worker job for its best solution now (a `best` reply follows if it has one).
+   * Portfolio groups need no asking: their exchange rounds already report every improvement. */
+  report(id: number): void {
+    for (const slot of this.slotsOf(id)) {
+      if (!slot.group) slot.worker.postMessage({ type: 'report', id });
+    }
+  }
+
   /** Terminates every worker (page unload, tests). */
   dispose(): void {
     for (const s of this.slots) s.worker.terminate();
