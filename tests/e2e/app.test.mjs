@@ -731,6 +731,17 @@ describe('nonobtuse web app', () => {
       const other = await downloadText(p, '#download-other');
       assert.equal(other.name, `${uid}.not-kept.solution.json`);
       assert.notEqual(other.text, fixture(name));
+      // Compare: both drawn, counts side by side, the download unchanged.
+      const fileSteiner0 = JSON.parse(fixture(name)).steiner_points_x.length;
+      const otherSteiner = JSON.parse(other.text).steiner_points_x.length;
+      await p.click('#compare');
+      await p.waitForSelector('#compare-table:not([hidden])');
+      const cells = await p.$$eval('#compare-table tr', (rows) => rows.map((r) => [...r.children].map((c) => c.textContent)));
+      assert.deepEqual(cells.find((r) => r[0] === 'Steiner'), ['Steiner', String(fileSteiner0), String(otherSteiner)]);
+      assert.match(await p.textContent('#view-sub'), /^compare: kept: file .* vs not kept run 2 /);
+      await p.screenshot({ path: join(OUT, 'compare.png') });
+      await p.click('#compare');
+      await p.waitForSelector('#compare-table', { state: 'hidden' });
       // Run 3 at full speed: the kept solution afterwards is the better of the file and the run.
       await p.fill('#budget', '2');
       await p.selectOption('#speed', { index: 4 });
@@ -763,6 +774,45 @@ describe('nonobtuse web app', () => {
       await engineReady(p);
       await p.waitForTimeout(500);
       assert.equal(await p.$$eval('#instances li', (l) => l.length), 0);
+      assert.deepEqual(fresh.errors, []);
+    } finally {
+      await fresh.close();
+    }
+  });
+
+  test('a running search is stored while it runs: leaving asks first, and the reload restores its best so far', async () => {
+    const uid = 'ortho_10_d2723dcc';
+    const fresh = await freshPage();
+    const p = fresh.page;
+    try {
+      await p.goto(baseUrl);
+      await engineReady(p);
+      await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[0])]);
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      await p.fill('#budget', '600');
+      await p.selectOption('#speed', { index: 3 });
+      await p.click('#start');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="running"]`);
+      // Within a few seconds the running search's best is verified, kept and stored.
+      await p.waitForSelector('#verdict[data-state="verified"]', { timeout: 30_000 });
+      const source = await p.getAttribute('#verdict', 'data-source');
+      assert.match(source, /^run 1 \(seed 1, 600 s\)$/);
+      const steiner = await p.getAttribute('#verdict', 'data-steiner');
+      await p.waitForTimeout(300); // the IndexedDB write completes
+      let dialog;
+      p.once('dialog', (d) => {
+        dialog = d.type();
+        void d.accept();
+      });
+      await p.reload();
+      assert.equal(dialog, 'beforeunload', 'leaving a running search asks first');
+      await engineReady(p);
+      await p.waitForSelector('#verdict[data-state="verified"]');
+      assert.equal(await p.getAttribute('#verdict', 'data-source'), `${source}, restored`);
+      // The restored one is the stored best: never worse than what was shown before leaving.
+      assert.ok(Number(await p.getAttribute('#verdict', 'data-steiner')) <= Number(steiner));
+      const d = await downloadText(p);
+      cliVerify(join(FIX, CHALLENGE[0]), d.file);
       assert.deepEqual(fresh.errors, []);
     } finally {
       await fresh.close();

@@ -190,3 +190,17 @@ describe('one source of truth per instance', () => {
     expect(offer(once.item, { ...c, origin: { kind: 'file', name: 'b' } }).kept).toBe(false);
   });
 });
+
+describe('compare', () => {
+  it('puts the counts side by side and tells shared Steiner points from the others', async () => {
+    const { compareSolutions } = await import('../../web/src/state/compare');
+    const a = verified(3, 0);
+    a.positions = new Float64Array([0, 0, 1, 0, 0, 1, 0.5, 0, 0, 0.5, 0.25, 0.25]);
+    const b = verified(2, 1);
+    b.positions = new Float64Array([0, 0, 1, 0, 0, 1, 0.5, 0, 0.3, 0.3]);
+    const c = compareSolutions(a, b);
+    expect(c.shared).toBe(1);
+    expect(c.a).toMatchObject({ steiner: 3, obtuse: 0, own: 2 });
+    expect(c.b).toMatchObject({ steiner: 2, obtuse: 1, own: 1 });
+  });
+});

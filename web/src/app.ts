@@ -9,6 +9,7 @@ import { Renderer } from './render/renderer';
 import { sceneToSvg } from './render/svg';
 import { type Item, countsLabel, isActive, issueAnchor, issueSpan } from './state/items';
 import { type Transition, originLabel, reachedBest } from './state/job';
+import { compareSolutions } from './state/compare';
 import { type Shown, badgeOf, chooseShown, meshDigest, sceneOf } from './state/scene';
 import { type Commands, actionTable, installControls, readOptions, refreshButtons, stopAtBest } from './ui/controls';
 import { $, el, setText } from './ui/dom';
@@ -26,13 +27,12 @@ import { ThemeControl } from './ui/themeControl';
 import { WorkerRpc, poolSize } from './worker/pool';
 import { PACES } from './worker/protocol';
 
-/** Minimum interval between two list refreshes driven by progress messages alone. */
-const UI_INTERVAL_MS = 250;
-
 export class App implements Host, Commands {
   items: Item[] = [];
   selectedKey: number | undefined;
   private selectedIssue = -1;
+  /** draw the other solution over the kept one */
+  private comparing = false;
   private keys = 1;
   private readonly renderer: Renderer;
   private readonly inspector: Inspector;
@@ -45,9 +45,6 @@ export class App implements Host, Commands {
   private readonly loading: Loading;
   private readonly storage: Persistence;
   private uiFrame = 0;
-  private rowTimer: ReturnType<typeof setTimeout> | undefined;
-  private lastRows = 0;
-  private readonly pendingRows = new Set<number>();
   private shown: Shown | undefined;
   private meshKey: unknown;
   private mesh: Inspectable | undefined;
@@ -150,26 +147,13 @@ export class App implements Host, Commands {
     }
     if (item.status === before.status && !t.keptChanged && t.notes.length === 0) {
       // Plain progress: the row at most a few times per second; the canvas follows every snapshot.
-      this.rowLater(item.key);
+      this.list.later(item, () => this.items, this.selectedKey, this.jobs.pool.size);
       if (item.key === this.selectedKey) this.redraw(false);
       return;
     }
     this.list.update(item, item.key === this.selectedKey);
     if (item.key === this.selectedKey) this.redraw(false);
     this.refreshSoon();
-  }
-
-  private rowLater(key: number): void {
-    this.pendingRows.add(key);
-    if (this.rowTimer !== undefined) return;
-    const wait = Math.max(0, this.lastRows + UI_INTERVAL_MS - performance.now());
-    this.rowTimer = setTimeout(() => {
-      this.rowTimer = undefined;
-      this.lastRows = performance.now();
-      for (const it of this.items) if (this.pendingRows.has(it.key)) this.list.update(it, it.key === this.selectedKey);
-      this.pendingRows.clear();
-      this.list.totals(this.items, this.jobs.pool.size);
-    }, wait);
   }
 
   private refreshSoon(): void {
@@ -289,6 +273,12 @@ export class App implements Host, Commands {
     this.remove([...this.items]);
   }
 
+  toggleCompare(): void {
+    this.comparing = !this.comparing;
+    // Compare draws the other solution over the kept one.
+    this.apply((x) => ({ ...x, view: 'kept' }));
+  }
+
   toggleOther(): void {
     if (this.selected?.other) this.apply((x) => ({ ...x, view: x.view === 'other' ? 'kept' : 'other' }));
   }
@@ -376,12 +366,15 @@ export class App implements Host, Commands {
     }
     const shown = chooseShown(it);
     const built = sceneOf(it, shown, this.selectedIssue);
+    const cmp = this.comparing && it.kept && it.other && shown.kind === 'solution' ? it.other.verified : undefined;
+    if (cmp) built.scene.compare = { positions: cmp.positions, edges: cmp.edges, numInput: cmp.numInput };
+    this.panel.comparison(cmp && it.kept ? compareSolutions(it.kept.verified, cmp) : undefined);
     // Same snapshot or solution as last time: keep the mesh object (hover, histogram caches).
     const key = shown.kind === 'live' ? it.snapshot : shown.kind === 'solution' ? shown.cand : undefined;
     if (key !== undefined && key === this.meshKey && this.mesh) built.scene.mesh = this.mesh;
     else this.mesh = built.mesh;
     this.meshKey = key;
-    const badge = badgeOf(it, shown);
+    const badge = cmp && it.other ? `compare: ${badgeOf(it, shown)} vs not kept ${originLabel(it.other)} (dashed)` : badgeOf(it, shown);
     setText($('view-title'), it.uid);
     setText($('view-sub'), badge);
     canvas.dataset['uid'] = it.uid;

@@ -29,12 +29,21 @@ export interface Marker {
   selected: boolean;
 }
 
+/** A second solution drawn over the first (compare): its edges dashed, its Steiner points as
+ * squares, so the two sets of Steiner points are told apart where they differ. */
+export interface Overlay {
+  positions: Float64Array;
+  edges: Uint32Array;
+  numInput: number;
+}
+
 export interface Scene {
   points: Float64Array;
   boundary: Uint32Array;
   constraints: Uint32Array;
   mesh?: Mesh | undefined;
   markers: Marker[];
+  compare?: Overlay | undefined;
 }
 
 export interface Layers {
@@ -78,6 +87,8 @@ export interface Palette {
   changed: string;
   marker: string;
   hover: string;
+  /** the compared (second) solution */
+  compare: string;
 }
 
 export const LIGHT: Palette = {
@@ -91,6 +102,7 @@ export const LIGHT: Palette = {
   steiner: '#e0261b',
   changed: '#f59e0b',
   marker: '#c026d3',
+  compare: '#2563eb',
   hover: '#2f5bea',
 };
 
@@ -105,6 +117,7 @@ export const DARK: Palette = {
   steiner: '#ff6b5e',
   changed: '#fbbf24',
   marker: '#e879f9',
+  compare: '#60a5fa',
   hover: '#7aa2ff',
 };
 
@@ -308,6 +321,32 @@ export function drawScene(
     ctx.strokeStyle = colors.changed;
     ctx.lineWidth = 1.6;
     ctx.stroke(p);
+  }
+
+  const cmp = scene.compare;
+  if (cmp) {
+    const cxy = new Float64Array(cmp.positions.length);
+    for (let i = 0; i + 1 < cmp.positions.length; i += 2) {
+      cxy[i] = sx(cmp.positions[i] as number);
+      cxy[i + 1] = sy(cmp.positions[i + 1] as number);
+    }
+    const e = new Path2D();
+    for (let i = 0; i + 1 < cmp.edges.length; i += 2) {
+      const a = cmp.edges[i] as number;
+      const b = cmp.edges[i + 1] as number;
+      e.moveTo(cxy[2 * a] as number, cxy[2 * a + 1] as number);
+      e.lineTo(cxy[2 * b] as number, cxy[2 * b + 1] as number);
+    }
+    ctx.setLineDash([5, 4]);
+    ctx.strokeStyle = colors.compare;
+    ctx.lineWidth = 1.2;
+    ctx.stroke(e);
+    ctx.setLineDash([]);
+    const q = new Path2D();
+    const h = r + 2.5;
+    for (let v = cmp.numInput; 2 * v + 1 < cxy.length; v++) q.rect((cxy[2 * v] as number) - h, (cxy[2 * v + 1] as number) - h, 2 * h, 2 * h);
+    ctx.lineWidth = 1.6;
+    ctx.stroke(q);
   }
 
   for (const m of scene.markers) {

@@ -38,6 +38,7 @@ export interface Commands {
   stopAll(): void;
   removeAll(): void;
   toggleOther(): void;
+  toggleCompare(): void;
   downloadKept(): void;
   downloadOther(): void;
   downloadZip(): void;
@@ -71,6 +72,7 @@ export function installControls(c: Commands, renderer: Renderer): void {
   on('download', () => c.downloadKept());
   on('download-other', () => c.downloadOther());
   on('show-other', () => c.toggleOther());
+  on('compare', () => c.toggleCompare());
   on('improve', () => c.improve());
   on('svg', () => c.exportSvg());
   on('download-all', () => c.downloadZip());
@@ -162,6 +164,7 @@ export function refreshButtons(items: readonly Item[], it: Item | undefined, sho
     it && kept ? `download the kept solution (${originLabel(kept)}) as ${solutionFileName(it.uid)} (w)` : 'nothing verified to download yet';
   button('improve').disabled = !it || active || shown?.kind !== 'solution' || !shown.cand.verified.report.valid;
   button('svg').disabled = !it;
+  button('compare').disabled = !it?.kept || !it.other;
   button('download-all').disabled = !items.some((x) => downloadable(x));
   setText(button('start'), it && it.runs > 0 && !active ? 'Restart' : 'Start');
 }

@@ -18,8 +18,14 @@ export interface ListEvents {
   remove(item: Item): void;
 }
 
+/** Minimum interval between two row refreshes driven by progress messages alone. */
+const ROW_INTERVAL_MS = 250;
+
 export class InstanceList {
   private readonly rows = new Map<number, Row>();
+  private timer: ReturnType<typeof setTimeout> | undefined;
+  private last = 0;
+  private readonly pending = new Set<number>();
 
   constructor(private readonly events: ListEvents) {}
 
@@ -97,6 +103,21 @@ export class InstanceList {
     if (row.bar.style.width !== width) row.bar.style.width = width;
     const barClass = item.status === 'verified' ? 'done' : '';
     if (row.bar.className !== barClass) row.bar.className = barClass;
+  }
+
+  /** Refreshes the item's row (and the totals) soon, at most a few times per second. */
+  later(item: Item, items: () => readonly Item[], selectedKey: number | undefined, workers: number): void {
+    this.pending.add(item.key);
+    if (this.timer !== undefined) return;
+    const wait = Math.max(0, this.last + ROW_INTERVAL_MS - performance.now());
+    this.timer = setTimeout(() => {
+      this.timer = undefined;
+      this.last = performance.now();
+      const all = items();
+      for (const it of all) if (this.pending.has(it.key)) this.update(it, it.key === selectedKey);
+      this.pending.clear();
+      this.totals(all, workers);
+    }, wait);
   }
 
   totals(items: readonly Item[], workers: number): void {

@@ -4,6 +4,7 @@
 
 import { type HistoryPoint, type Item, elapsedLabel, formatMs, isActive, issueAnchor, scoreOf } from '../state/items';
 import { originLabel, verdictOf } from '../state/job';
+import type { Comparison } from '../state/compare';
 import type { Shown } from '../state/scene';
 import { $, el, plural, setText } from './dom';
 
@@ -148,6 +149,27 @@ export class Panel {
       li.addEventListener('click', () => this.onIssue?.(i));
       list.append(li);
     });
+  }
+
+  /** Counts of the kept and the other solution side by side (compare mode), or hidden. */
+  comparison(c: Comparison | undefined): void {
+    const t = $('compare-table');
+    t.textContent = '';
+    t.hidden = !c;
+    $('compare').setAttribute('aria-pressed', String(!!c));
+    if (!c) return;
+    const head = el('tr');
+    head.append(el('th'), el('th', undefined, 'kept (solid, dots)'), el('th', undefined, 'this one (dashed, squares)'));
+    t.append(head);
+    const row = (k: string, a: string, b: string): void => {
+      const tr = el('tr');
+      tr.append(el('th', undefined, k), el('td', 'num', a), el('td', 'num', b));
+      t.append(tr);
+    };
+    row('obtuse', String(c.a.obtuse), c.b.valid ? String(c.b.obtuse) : 'invalid');
+    row('Steiner', String(c.a.steiner), String(c.b.steiner));
+    row('only here', String(c.a.own), String(c.b.own));
+    row('shared', String(c.shared), String(c.shared));
   }
 
   /** The screen-reader alternative of the canvas: what is drawn, as a table. */
