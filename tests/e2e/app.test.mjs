@@ -573,6 +573,9 @@ describe('nonobtuse web app', () => {
       cliVerify(join(FIX, n), out);
     }
     assert.ok(names.every((n) => !n.includes('/')), 'all entries at the zip root');
+    // The batch line adds up exactly the downloaded solutions.
+    const sum = CHALLENGE.reduce((a, n) => a + JSON.parse(strFromU8(entries[n.replace('.instance.json', '.solution.json')])).steiner_points_x.length, 0);
+    assert.match(await page.textContent('#totals'), new RegExp(`^3/3 non-obtuse · Σ Steiner ${sum}( ·|$)`));
   });
 
   test('dark mode: the toggle switches page and canvas, and the choice survives a reload', async () => {
@@ -813,6 +816,30 @@ describe('nonobtuse web app', () => {
       assert.ok(Number(await p.getAttribute('#verdict', 'data-steiner')) <= Number(steiner));
       const d = await downloadText(p);
       cliVerify(join(FIX, CHALLENGE[0]), d.file);
+      assert.deepEqual(fresh.errors, []);
+    } finally {
+      await fresh.close();
+    }
+  });
+
+  test('"stop at the best known count" ends the search as soon as it reaches it', async () => {
+    const uid = 'ortho_10_d2723dcc';
+    const fresh = await freshPage();
+    const p = fresh.page;
+    try {
+      await p.goto(baseUrl);
+      await engineReady(p);
+      await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[0])]);
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      await p.fill('#budget', '600');
+      await p.check('#stop-best');
+      await p.click('#start');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 120_000 });
+      const log = await p.$$eval('#messages li', (l) => l.map((x) => x.textContent));
+      assert.ok(log.some((t) => /reached the best known count \(3\); stopping/.test(t)), log.join(' | '));
+      assert.equal(await p.getAttribute('#verdict', 'data-steiner'), '3');
+      const elapsed = await p.textContent('#s-elapsed');
+      assert.match(elapsed, /^[\d.]+ (ms|s) \/ 10 min 0 s$/, `stopped in seconds, not at the 600 s budget (${elapsed})`);
       assert.deepEqual(fresh.errors, []);
     } finally {
       await fresh.close();

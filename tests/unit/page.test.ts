@@ -122,3 +122,16 @@ describe('actions and gallery', () => {
     expect(describeExample('cgshop2025_examples_simple-polygon-exterior-20_150_b988b15c.instance.json')).toEqual({ kind: 'simple-polygon-exterior-20', points: 150 });
   });
 });
+
+describe('stored records', () => {
+  it('accepts what the page writes and nothing malformed', async () => {
+    const { validRecord } = await import('../../web/src/io/store');
+    const ok = { uid: 'a', name: 'a.json', instanceJson: '{}', savedAt: 1, kept: { json: '{}', origin: { kind: 'run', run: 1, seed: 1, budgetMs: 1000 } } };
+    expect(validRecord(ok)).toBe(true);
+    expect(validRecord({ ...ok, kept: undefined })).toBe(true);
+    expect(validRecord({ ...ok, kept: { json: 5, origin: ok.kept.origin } })).toBe(false);
+    expect(validRecord({ ...ok, kept: { json: '{}', origin: { kind: 'evil' } } })).toBe(false);
+    expect(validRecord({ ...ok, uid: 3 })).toBe(false);
+    expect(validRecord(null)).toBe(false);
+  });
+});
