@@ -880,6 +880,10 @@ describe('nonobtuse web app', () => {
         }
       }
       assert.ok(found, 'a triangle under the pointer');
+      // Paused during construction: no stats value is clipped ("2.6 / :").
+      const clipped = await p.$$eval('.stats dd', (dds) => dds.filter((d) => d.scrollWidth > d.clientWidth + 1).map((d) => `${d.id}: ${d.textContent}`));
+      assert.deepEqual(clipped, []);
+      assert.match(await p.textContent('#s-elapsed'), /^\d+\.\d \/ 30\.0 s$/);
       const rows = await p.$$eval('#inspect tr', (r) => r.map((x) => ({ cls: x.dataset.class, classes: x.className, color: getComputedStyle(x.querySelector('.cls')).color, weight: getComputedStyle(x.querySelector('.cls')).fontWeight })));
       const notObtuse = rows.filter((r) => r.cls === 'not obtuse');
       assert.ok(notObtuse.length >= 2, JSON.stringify(rows));
@@ -958,6 +962,9 @@ describe('nonobtuse web app', () => {
         const uid = example.replace('.instance.json', '');
         await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
         await p.waitForFunction((u) => document.getElementById('canvas')?.dataset.uid === u, uid);
+        // The whole uid is in the row, wrapped, not cut.
+        const name = await p.$eval(`#instances li[data-uid="${uid}"] .name`, (e) => ({ text: e.textContent, cut: e.scrollWidth > e.clientWidth + 1 }));
+        assert.deepEqual(name, { text: uid, cut: false });
         const canvas = await p.locator('#canvas').boundingBox();
         if (phone) {
           assert.ok(canvas.width >= viewport.width - 40, `canvas is full width (${canvas.width})`);

@@ -126,12 +126,13 @@ describe('actions and gallery', () => {
 describe('stored records', () => {
   it('accepts what the page writes and nothing malformed', async () => {
     const { validRecord } = await import('../../web/src/io/store');
-    const ok = { uid: 'a', name: 'a.json', instanceJson: '{}', savedAt: 1, kept: { json: '{}', origin: { kind: 'run', run: 1, seed: 1, budgetMs: 1000 } } };
+    const ok = { uid: 'a', name: 'a.json', instance: new Blob(['{}']), savedAt: 1, kept: { json: '{}', origin: { kind: 'run', run: 1, seed: 1, budgetMs: 1000 } } };
     expect(validRecord(ok)).toBe(true);
     expect(validRecord({ ...ok, kept: undefined })).toBe(true);
     expect(validRecord({ ...ok, kept: { json: 5, origin: ok.kept.origin } })).toBe(false);
     expect(validRecord({ ...ok, kept: { json: '{}', origin: { kind: 'evil' } } })).toBe(false);
     expect(validRecord({ ...ok, uid: 3 })).toBe(false);
+    expect(validRecord({ ...ok, instance: '{}' })).toBe(false);
     expect(validRecord(null)).toBe(false);
   });
 });

@@ -117,8 +117,8 @@ export class App implements Host, Commands {
     if (item.key === this.selectedKey) this.redraw(false);
   }
 
-  persist(item: Item): void {
-    this.storage.save(item);
+  persist(item: Item, blob?: Blob): void {
+    this.storage.save(item, blob);
   }
 
   // --- messages ---------------------------------------------------------------------------

@@ -12,5 +12,7 @@ self.onmessage = async (ev: MessageEvent<LoadRequest>) => {
   const { id, files } = ev.data;
   const sources: Source[] = files.map(fileSource);
   const classified = await loadSources(sources);
+  // The stored copy of each instance is made here: a Blob of a 60 MB string took the page ~1 s.
+  for (const c of classified) if (c.kind === 'instance') c.blob = new Blob([c.text], { type: 'application/json' });
   self.postMessage({ id, classified });
 };

@@ -5,7 +5,7 @@
 import { MAX_JSON_BYTES, MAX_POINTS, mib } from './limits';
 
 export type Classified =
-  | { kind: 'instance'; name: string; uid: string; text: string; warnings?: string[] }
+  | { kind: 'instance'; name: string; uid: string; text: string; warnings?: string[]; blob?: Blob }
   | { kind: 'solution'; name: string; uid: string; text: string }
   | { kind: 'error'; name: string; message: string };
 

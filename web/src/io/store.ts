@@ -7,7 +7,9 @@ import type { Origin } from '../state/items';
 export interface StoredInstance {
   uid: string;
   name: string;
-  instanceJson: string;
+  /** the instance file as a Blob: storing a Blob costs the page no copy, storing a 60 MB string
+   * held the main thread for ~0.4 s */
+  instance: Blob;
   /** when the record was written (ms since epoch) */
   savedAt: number;
   /** the kept solution (official JSON) and where it came from; re-verified on restore */
@@ -91,7 +93,7 @@ export class Store {
 export function validRecord(v: unknown): v is StoredInstance {
   if (typeof v !== 'object' || v === null) return false;
   const r = v as Record<string, unknown>;
-  if (typeof r['uid'] !== 'string' || typeof r['name'] !== 'string' || typeof r['instanceJson'] !== 'string') return false;
+  if (typeof r['uid'] !== 'string' || typeof r['name'] !== 'string' || !(r['instance'] instanceof Blob)) return false;
   if (typeof r['savedAt'] !== 'number') return false;
   const k = r['kept'];
   if (k === undefined) return true;

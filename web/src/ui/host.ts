@@ -16,7 +16,8 @@ export interface Host {
   select(key: number, refit: boolean): void;
   refresh(): void;
   log(kind: LogKind, file: string | undefined, text: string): void;
-  /** store the item and its kept solution in this browser */
-  persist(item: Item): void;
+  /** store the item and its kept solution in this browser (`blob`: the instance text as a Blob,
+   * when one was made off the main thread) */
+  persist(item: Item, blob?: Blob): void;
   nextKey(): number;
 }

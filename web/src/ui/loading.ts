@@ -128,7 +128,7 @@ export class Loading {
   }
 
   /** Parses and adds an instance; an error string when it is invalid or a duplicate. */
-  async addInstance(name: string, text: string, fresh: boolean, warnings: string[] = []): Promise<Item | string> {
+  async addInstance(name: string, text: string, fresh: boolean, warnings: string[] = [], blob?: Blob): Promise<Item | string> {
     const parsed = await this.parse(name, text);
     if (typeof parsed === 'string') {
       this.host.log('error', name, parsed);
@@ -143,7 +143,7 @@ export class Loading {
     for (const w of [...warnings, ...parsed.warnings]) this.host.log('warn', name, w);
     if (fresh) {
       this.host.log('info', name, `loaded instance ${item.uid} (${item.drawing.points.length / 2} points)`);
-      this.host.persist(item);
+      this.host.persist(item, blob);
     }
     const waiting = this.orphans.get(item.uid);
     if (waiting) {
@@ -163,7 +163,7 @@ export class Loading {
     let firstNew: Item | undefined;
     for (const c of classified) {
       if (c.kind !== 'instance') continue;
-      const r = await this.addInstance(c.name, c.text, true, c.warnings ?? []);
+      const r = await this.addInstance(c.name, c.text, true, c.warnings ?? [], c.blob);
       if (typeof r !== 'string') firstNew ??= r;
       else if (r !== 'duplicate') errors.push(`${c.name}: ${r}`);
     }

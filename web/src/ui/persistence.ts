@@ -13,6 +13,8 @@ import type { Loading } from './loading';
 export class Persistence {
   private store: Store | undefined;
   private warned = false;
+  /** one Blob per stored instance text (made once, however often its solution changes) */
+  private readonly blobs = new WeakMap<object, Blob>();
 
   constructor(
     private readonly host: Host,
@@ -48,13 +50,16 @@ export class Persistence {
     await this.restoreAll(all.value.filter(validRecord));
   }
 
-  save(item: Item): void {
+  save(item: Item, made?: Blob): void {
     const store = this.store;
     if (!store || !this.host.item(item.key)) return;
+    let blob = made ?? this.blobs.get(item.drawing);
+    if (!blob) blob = new Blob([item.instanceJson], { type: 'application/json' });
+    this.blobs.set(item.drawing, blob);
     const rec: StoredInstance = {
       uid: item.uid,
       name: item.name,
-      instanceJson: item.instanceJson,
+      instance: blob,
       savedAt: Date.now(),
       kept: item.kept ? { json: item.kept.json, origin: item.kept.origin } : undefined,
     };
@@ -72,8 +77,16 @@ export class Persistence {
     let instances = 0;
     let solutions = 0;
     for (const rec of records) {
-      const item = await this.loading.addInstance(rec.name, rec.instanceJson, false);
+      let text: string;
+      try {
+        text = await rec.instance.text();
+      } catch (err) {
+        this.host.log('warn', rec.name, `the stored copy cannot be read (${String(err)}); not restored`);
+        continue;
+      }
+      const item = await this.loading.addInstance(rec.name, text, false);
       if (typeof item === 'string') continue;
+      this.blobs.set(item.drawing, rec.instance);
       instances++;
       if (!rec.kept) continue;
       const v = await this.loading.verify(rec.name, item, rec.kept.json);
