@@ -165,19 +165,19 @@ describe('one source of truth per instance', () => {
 
   it('records the history of counts and the time to the first non-obtuse state', () => {
     let it = startRun(newItem(1, 'f', '{}', drawing), { jobId: 1, seed: 1, budgetMs: 8000 });
-    const steps: [number, number, number, number | null][] = [
-      [10, 5, 100, null],
-      [10, 5, 200, null],
-      [12, 0, 300, 280],
-      [11, 0, 400, 280],
+    const steps: [number, number, number, number | null, number | null][] = [
+      [10, 5, 100, null, null],
+      [10, 5, 200, null, null],
+      [12, 0, 300, 280, 12],
+      [11, 0, 400, 280, 11],
     ];
-    for (const [s, o, ms, first] of steps) {
-      it = applyReply(it, { type: 'progress', id: 1, progress: progress(s, o, ms, first), paused: false }).item;
+    for (const [s, o, ms, first, best] of steps) {
+      it = applyReply(it, { type: 'progress', id: 1, progress: { ...progress(s, o, ms, first), bestSteiner: best }, paused: false }).item;
     }
     expect(it.run?.history).toEqual([
-      { ms: 100, obtuse: 5, steiner: 10 },
-      { ms: 300, obtuse: 0, steiner: 12 },
-      { ms: 400, obtuse: 0, steiner: 11 },
+      { ms: 100, obtuse: 5, steiner: 10, best: null },
+      { ms: 300, obtuse: 0, steiner: 12, best: 12 },
+      { ms: 400, obtuse: 0, steiner: 11, best: 11 },
     ]);
     expect(it.run?.firstNonObtuseMs).toBe(280);
   });

@@ -74,13 +74,14 @@ describe('histogram bars', () => {
 
 describe('plot of the count over time', () => {
   const h = [
-    { ms: 0, obtuse: 5, steiner: 10 },
-    { ms: 500, obtuse: 0, steiner: 20 },
-    { ms: 1000, obtuse: 0, steiner: 15 },
+    { ms: 0, obtuse: 5, steiner: 10, best: null },
+    { ms: 500, obtuse: 0, steiner: 20, best: 20 },
+    { ms: 1000, obtuse: 0, steiner: 15, best: 15 },
   ];
-  it('draws a step line scaled into the box', () => {
+  it('draws step lines of every state and of the best so far, scaled into the box', () => {
     expect(plotPath(h, 100, 50, false)).toBe('M0.0,50.0H50.0V0.0H100.0V25.0');
     expect(plotPath(h, 100, 50, true)).toBe('M50.0,0.0H100.0V25.0');
+    expect(plotPath([...h, { ms: 2000, obtuse: 0, steiner: 30, best: 15 }], 100, 50, true)).toBe('M25.0,25.0H50.0V37.5H100.0V37.5');
     expect(plotPath([], 100, 50, false)).toBe('');
   });
 });

@@ -99,6 +99,14 @@ describe('sceneToSvg', () => {
     expect(svg.trim().endsWith('</svg>')).toBe(true);
   });
 
+  it('draws a compared solution dashed, one square per Steiner point of it', () => {
+    const compare = { positions: new Float64Array([0, 0, 2, 0, 2, 1, 0, 1, 1, 0, 1, 1]), edges: new Uint32Array([0, 4, 4, 1, 4, 5]), numInput: 4 };
+    const svg = sceneToSvg({ ...scene, compare }, view, ALL_LAYERS, LIGHT);
+    expect(/<path class="compare" d="([^"]*)"/.exec(svg)?.[1]).toBe('M50 150L150 150M150 150L250 150M150 150L150 50');
+    expect(svg.match(/<rect x=/g)?.length).toBe(2);
+    expect(sceneToSvg(scene, view, ALL_LAYERS, LIGHT)).not.toContain('class="compare');
+  });
+
   it('leaves out hidden layers and uses the dark palette', () => {
     const svg = sceneToSvg(scene, view, { ...ALL_LAYERS, triangles: false, steiner: false }, DARK);
     expect(svg).not.toContain('class="edges"');

@@ -71,6 +71,21 @@ export function sceneToSvg(scene: Scene, view: View, layers: Layers, colors: Pal
   };
   if (layers.steiner && mesh) dots(numInput, n, 'steiner', colors.steiner);
   if (layers.points) dots(0, Math.min(numInput, n), 'input', colors.input);
+  const cmp = scene.compare;
+  if (cmp) {
+    // The compared solution, as on the canvas: dashed edges, square Steiner points.
+    const cp = cmp.positions;
+    const cpt = (i: number): string => `${X(cp[2 * i] as number)} ${Y(cp[2 * i + 1] as number)}`;
+    const d: string[] = [];
+    for (let i = 0; i + 1 < cmp.edges.length; i += 2) d.push(`M${cpt(cmp.edges[i] as number)}L${cpt(cmp.edges[i + 1] as number)}`);
+    if (d.length) out.push(`<path class="compare" d="${d.join('')}" fill="none" stroke="${colors.compare}" stroke-width="1.2" stroke-dasharray="5 4"/>`);
+    const h = dotRadius(n) + 2.5;
+    const sq: string[] = [];
+    for (let v = cmp.numInput; 2 * v + 1 < cp.length; v++) {
+      sq.push(`<rect x="${f(toScreenX(view, cp[2 * v] as number) - h)}" y="${f(toScreenY(view, cp[2 * v + 1] as number) - h)}" width="${f(2 * h)}" height="${f(2 * h)}"/>`);
+    }
+    if (sq.length) out.push(`<g class="compare-steiner" fill="none" stroke="${colors.compare}" stroke-width="1.6">${sq.join('')}</g>`);
+  }
   out.push('</svg>');
   return out.join('\n');
 }

@@ -28,6 +28,8 @@ export interface HistoryPoint {
   ms: number;
   obtuse: number;
   steiner: number;
+  /** best non-obtuse Steiner count so far in the run (null before the first) */
+  best: number | null;
 }
 
 /** The current (or last) solver run of an instance. */

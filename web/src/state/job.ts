@@ -115,7 +115,7 @@ function statusOfKept(item: Item): Item['status'] {
 
 function record(history: HistoryPoint[], p: HistoryPoint): HistoryPoint[] {
   const last = history[history.length - 1];
-  if (last && last.obtuse === p.obtuse && last.steiner === p.steiner) return history;
+  if (last && last.obtuse === p.obtuse && last.steiner === p.steiner && last.best === p.best) return history;
   let h = [...history, p];
   if (h.length > HISTORY_CAP) h = h.filter((_, i) => i % 2 === 0 || i === h.length - 1);
   return h;
@@ -143,7 +143,7 @@ export function applyReply(item: Item, reply: Reply): Transition {
         ...(reply.snapshot ? { snapshot: reply.snapshot, snapshots: item.snapshots + 1 } : {}),
         run: run && {
           ...run,
-          history: record(run.history, { ms: p.elapsedMs, obtuse: p.obtuse, steiner: p.steiner }),
+          history: record(run.history, { ms: p.elapsedMs, obtuse: p.obtuse, steiner: p.steiner, best: p.bestSteiner }),
           firstNonObtuseMs: run.firstNonObtuseMs ?? p.firstFeasibleMs,
         },
       };
@@ -167,7 +167,7 @@ export function applyReply(item: Item, reply: Reply): Transition {
         snapshots: item.snapshots + 1,
         run: run && {
           ...run,
-          history: record(run.history, { ms: p.elapsedMs, obtuse: p.obtuse, steiner: p.steiner }),
+          history: record(run.history, { ms: p.elapsedMs, obtuse: p.obtuse, steiner: p.steiner, best: p.bestSteiner }),
           firstNonObtuseMs: run.firstNonObtuseMs ?? p.firstFeasibleMs,
         },
       };

@@ -8,12 +8,15 @@ import type { Comparison } from '../state/compare';
 import type { Shown } from '../state/scene';
 import { $, el, plural, setText } from './dom';
 
-/** SVG path of the Steiner count over time (x: ms, y: count), scaled into w × h. Pure. */
-export function plotPath(history: readonly HistoryPoint[], w: number, h: number, onlyNonObtuse: boolean): string {
-  const pts = onlyNonObtuse ? history.filter((p) => p.obtuse === 0) : history;
+/** SVG path over time (x: ms) of the Steiner count of every state, or (`best`) of the best
+ * non-obtuse count so far, scaled into w × h. A step line. Pure. */
+export function plotPath(history: readonly HistoryPoint[], w: number, h: number, best: boolean): string {
+  const pts = best
+    ? history.flatMap((p) => (p.best === null ? [] : [{ ms: p.ms, steiner: p.best }]))
+    : history.map((p) => ({ ms: p.ms, steiner: p.steiner }));
   if (pts.length === 0) return '';
   const t1 = Math.max(1, ...history.map((p) => p.ms));
-  const all = history.map((p) => p.steiner);
+  const all = history.flatMap((p) => (p.best === null ? [p.steiner] : [p.steiner, p.best]));
   const lo = Math.min(...all);
   const hi = Math.max(lo + 1, ...all);
   const x = (ms: number): string => ((ms / t1) * w).toFixed(1);
@@ -78,7 +81,9 @@ export class Panel {
     const last = h[h.length - 1];
     setText(
       $('plot-caption'),
-      last ? `run ${item.run?.n}: Steiner ${h[0]?.steiner} → ${last.steiner} over ${formatMs(last.ms)}${last.obtuse > 0 ? ` (${last.obtuse} obtuse)` : ''}` : 'no run yet',
+      last
+        ? `run ${item.run?.n} over ${formatMs(last.ms)}: now ${last.steiner} Steiner${last.obtuse > 0 ? `, ${last.obtuse} obtuse` : ''}; best non-obtuse ${last.best ?? 'none yet'}`
+        : 'no run yet',
     );
   }
 
