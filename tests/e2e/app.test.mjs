@@ -485,6 +485,7 @@ describe('nonobtuse web app', () => {
     await page.click('#stop');
     await page.waitForSelector('#instances li[data-uid="point-set_10_c04b0024"]:is([data-status="verified"], [data-status="obtuse"])', { timeout: 60_000 });
     // The verdict names the kept solution with the right words for its state.
+    await page.waitForSelector('#verdict:is([data-state="verified"], [data-state="obtuse"])');
     const state = await page.getAttribute('#verdict', 'data-state');
     assert.match(await page.textContent('#verdict'), state === 'verified' ? /verified, non-obtuse/ : /valid but obtuse/);
   });
@@ -837,7 +838,8 @@ describe('nonobtuse web app', () => {
       await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 120_000 });
       const log = await p.$$eval('#messages li', (l) => l.map((x) => x.textContent));
       assert.ok(log.some((t) => /reached the best known count \(3\); stopping/.test(t)), log.join(' | '));
-      assert.equal(await p.getAttribute('#verdict', 'data-steiner'), '3');
+      // The verdict follows the row within a frame.
+      await p.waitForSelector('#verdict[data-state="verified"][data-steiner="3"]');
       const elapsed = await p.textContent('#s-elapsed');
       assert.match(elapsed, /^[\d.]+ (ms|s) \/ 10 min 0 s$/, `stopped in seconds, not at the 600 s budget (${elapsed})`);
       assert.deepEqual(fresh.errors, []);

@@ -44,7 +44,6 @@ export class App implements Host, Commands {
   private readonly rpc: WorkerRpc;
   private readonly loading: Loading;
   private readonly storage: Persistence;
-  private uiFrame = 0;
   private shown: Shown | undefined;
   private meshKey: unknown;
   private mesh: Inspectable | undefined;
@@ -153,15 +152,8 @@ export class App implements Host, Commands {
     }
     this.list.update(item, item.key === this.selectedKey);
     if (item.key === this.selectedKey) this.redraw(false);
-    this.refreshSoon();
-  }
-
-  private refreshSoon(): void {
-    if (this.uiFrame !== 0) return;
-    this.uiFrame = requestAnimationFrame(() => {
-      this.uiFrame = 0;
-      this.refresh();
-    });
+    // At once, not on the next frame: the row, the verdict and Download change together.
+    this.refresh();
   }
 
   // --- selection and removal ---------------------------------------------------------------
