@@ -6,7 +6,7 @@ use common::{assert_non_obtuse, challenge};
 
 use nonobtuse_exact::{BigInt, Point};
 use nonobtuse_model::{Instance, Solution, solution_to_json};
-use nonobtuse_solver::{Session, SolverOptions};
+use nonobtuse_solver::{Session, SolverError, SolverOptions, WarmStartError};
 
 /// Runs construction to the end plus a bounded amount of improvement.
 fn solve(instance: &Instance, seed: u64, max_steps: u64) -> (Session, Solution) {
@@ -204,6 +204,44 @@ fn session_warm_start_rejects_a_foreign_solution() {
         .expect("a foreign solution is refused")
         .to_string();
     assert!(err.contains("someone-else"), "{err}");
+    // The typed cause is kept: BadStart's source is the warm start's WrongInstance.
+    match Session::from_solution(&inst, &sol, SolverOptions::default()) {
+        Err(e @ SolverError::BadStart { .. }) => {
+            let source = std::error::Error::source(&e).expect("BadStart keeps its source");
+            let w = source
+                .downcast_ref::<WarmStartError>()
+                .expect("a WarmStartError");
+            assert!(matches!(w, WarmStartError::WrongInstance { .. }), "{w}");
+        }
+        other => panic!("expected BadStart, got {:?}", other.err()),
+    }
+}
+
+#[test]
+fn session_meta_records_the_run() {
+    let inst = challenge("simple-polygon_20_0dda68ed");
+    let (s, sol) = solve(&inst, 5, 400);
+    let m = &sol.meta;
+    assert_eq!(m["seed"], serde_json::json!(5));
+    assert_eq!(m["max_steps"], serde_json::json!(400));
+    assert_eq!(m["steps"], serde_json::json!(s.progress().steps));
+    // An unlimited time budget is left out (JSON has no infinity); no warm start, no jobs.
+    assert!(!m.contains_key("time_limit_ms") && !m.contains_key("warm_start_steiner"));
+    assert!(!m.contains_key("jobs"));
+    let options = SolverOptions {
+        seed: 6,
+        time_limit_ms: 5_000.0,
+        max_steps: Some(10),
+    };
+    let mut warm = Session::from_solution(&inst, &sol, options).unwrap();
+    warm.step_units(10);
+    let m = warm.best_solution().unwrap().meta;
+    assert_eq!(
+        m["warm_start_steiner"],
+        serde_json::json!(sol.steiner.len())
+    );
+    assert_eq!(m["time_limit_ms"], serde_json::json!(5_000.0));
+    assert_eq!(serde_json::Value::Object(m), warm.run_meta().to_value());
 }
 
 #[test]
