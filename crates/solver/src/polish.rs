@@ -6,7 +6,7 @@ use nonobtuse_exact::{BigRational, Point, SegmentPosition, on_segment};
 use num_traits::{One, Signed};
 
 use crate::moves::insert_hint;
-use crate::snap::fast_snap;
+use crate::snap::snap;
 
 /// If `v` lies inside a boundary/constraint segment: that segment's endpoints and the
 /// nearest vertices on it on either side.
@@ -82,7 +82,7 @@ fn simpler_positions(cdt: &Cdt, v: VertexId) -> Vec<Point> {
         }
         let mut r = scale / 4.0;
         for _ in 0..14 {
-            if let Some(s) = fast_snap(x, y, r) {
+            if let Some(s) = snap(x, y, r) {
                 out.push(s);
             }
             r /= 4.0;

@@ -1,13 +1,11 @@
 //! Owns simple rationals near float positions: the simplest fraction in an interval
 //! (continued fractions in floating point) and snapping a float point to a simple exact one.
 //!
-//! Two flavours exist because the constructor and the improver grew them separately and
-//! their corner cases differ (merging them changes the search's output, so it is a measured
-//! follow-up, not part of a refactor):
-//! - [`simplest_f64`] / [`simple_near`] / [`snap`]: when the float search gives up, fall back
-//!   to the exact simplest rational between the interval's float ends (used by Phase A);
-//! - [`fast_simple_near`] / [`fast_snap`]: when the float search gives up, use the float
-//!   itself (used by Phase B, polish and hole filling, where a failed snap is just dropped).
+//! One search serves both phases: [`simplest_f64`] runs the continued-fraction recursion in
+//! floats, and [`simple_near`] falls back to the exact simplest rational between the
+//! interval's float ends when the float search gives up (numbers beyond i128 or 10^15
+//! partial quotients). [`snap`] and [`inner_point`] build on it; [`snap_if`] screens a snap
+//! by its float preview before building it.
 //!
 //! Results are exact rationals; they lie in the requested interval only up to float
 //! rounding, so every user checks what it builds exactly.
@@ -133,115 +131,6 @@ pub fn inner_point(a: &Point, b: &Point, c: &Point) -> Point {
     )
 }
 
-// ------------------------------------------------------------------ the float-fallback flavour
-
-/// The simplest fraction `p/q` in the closed interval `[lo, hi]` (0 <= lo <= hi), by the
-/// continued-fraction recursion in floating point. `None` when the recursion gets too deep
-/// or the numbers too large.
-pub(crate) fn fast_simplest_f64(lo: f64, hi: f64, depth: u32) -> Option<(i128, i128)> {
-    if depth > 40 || !lo.is_finite() || !hi.is_finite() || hi > 1e15 {
-        return None;
-    }
-    let fl = lo.floor();
-    if fl == lo {
-        return Some((fl as i128, 1));
-    }
-    if fl + 1.0 <= hi {
-        return Some((fl as i128 + 1, 1));
-    }
-    // lo, hi in (fl, fl + 1): fl + 1 / x with x in [1/(hi - fl), 1/(lo - fl)].
-    let (p, q) = fast_simplest_f64(1.0 / (hi - fl), 1.0 / (lo - fl), depth + 1)?;
-    let num = (fl as i128).checked_mul(p)?.checked_add(q)?;
-    if num.unsigned_abs() > 1 << 100 || p.unsigned_abs() > 1 << 100 {
-        return None;
-    }
-    Some((num, p))
-}
-
-/// The simple rational near `v` that [`fast_simple_near`] builds, as numerator and
-/// denominator (`None` inside: no simple one found, the caller falls back to `v` itself).
-fn fast_simple_parts(v: f64, r: f64) -> Option<Option<(i128, i128)>> {
-    if !v.is_finite() || !r.is_finite() || r <= 0.0 {
-        return None;
-    }
-    let (lo, hi) = (v - r, v + r);
-    let (neg, lo, hi) = if hi < 0.0 {
-        (true, -hi, -lo)
-    } else if lo <= 0.0 {
-        return Some(Some((0, 1)));
-    } else {
-        (false, lo, hi)
-    };
-    Some(match fast_simplest_f64(lo, hi, 0) {
-        Some((p, q)) if q != 0 => Some((if neg { -p } else { p }, q)),
-        _ => None,
-    })
-}
-
-/// A simple rational within about `r` of `v` (floating-point search, so the bound is only
-/// approximate; the result is exact and is checked by whoever uses it). Much cheaper than
-/// the exact search over the float's full binary expansion.
-pub fn fast_simple_near(v: f64, r: f64) -> Option<BigRational> {
-    match fast_simple_parts(v, r)? {
-        Some((p, q)) => Some(BigRational::new(p.into(), q.into())),
-        None => BigRational::from_float(v),
-    }
-}
-
-/// [`fast_simple_near`] in floating point, to test a snap before building it exactly.
-fn fast_simple_f64(v: f64, r: f64) -> Option<f64> {
-    Some(match fast_simple_parts(v, r)? {
-        Some((p, q)) => p as f64 / q as f64,
-        None => v,
-    })
-}
-
-/// The simple point in the box of half-width `r` around `(x, y)` (see [`fast_simple_near`]).
-pub fn fast_snap(x: f64, y: f64, r: f64) -> Option<Point> {
-    Some(Point::new(fast_simple_near(x, r)?, fast_simple_near(y, r)?))
-}
-
-/// [`fast_snap`] through [`screened`].
-pub(crate) fn fast_snap_if(
-    x: f64,
-    y: f64,
-    r: f64,
-    pf: &[(f64, f64)],
-    max_violations: usize,
-) -> Option<Point> {
-    let approx = (fast_simple_f64(x, r)?, fast_simple_f64(y, r)?);
-    screened(Some(approx), pf, max_violations, || fast_snap(x, y, r))
-}
-
-/// A simple point strictly inside the triangle abc, near its centroid (exact centroid as a
-/// fallback).
-pub(crate) fn fast_inner_point(a: &Point, b: &Point, c: &Point) -> Point {
-    let (ax, ay) = a.to_f64();
-    let (bx, by) = b.to_f64();
-    let (cx, cy) = c.to_f64();
-    let gx = (ax + bx + cx) / 3.0;
-    let gy = (ay + by + cy) / 3.0;
-    let scale = [
-        Point::distance2_f64(a, b),
-        Point::distance2_f64(b, c),
-        Point::distance2_f64(c, a),
-    ]
-    .iter()
-    .fold(f64::INFINITY, |m, v| m.min(v.sqrt()));
-    for div in [20.0, 200.0, 2000.0] {
-        if let Some(p) = fast_snap(gx, gy, scale / div)
-            && strictly_inside(&p, a, b, c)
-        {
-            return p;
-        }
-    }
-    let three = BigRational::from_integer(3.into());
-    Point::new(
-        (a.x() + b.x() + c.x()) / &three,
-        (a.y() + b.y() + c.y()) / &three,
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -284,7 +173,7 @@ mod tests {
     }
 
     #[test]
-    fn fast_simple_near_is_close_and_simple() {
+    fn simple_near_is_close_and_simple() {
         for (v, r) in [
             (3.17, 0.01),
             (-2.73, 0.01),
@@ -294,21 +183,26 @@ mod tests {
             (1e-7, 1e-9),
             (2.0, 1e-12),
         ] {
-            let x = fast_simple_near(v, r).unwrap();
+            let x = simple_near(v, r).unwrap();
             let f = num_traits::ToPrimitive::to_f64(&x).unwrap();
             assert!((f - v).abs() <= r * 1.000001, "{v} {r}: {x}");
         }
         assert_eq!(
-            fast_simple_near(0.3333, 0.001).unwrap(),
+            simple_near(0.3333, 0.001).unwrap(),
             BigRational::new(1.into(), 3.into())
         );
-        assert_eq!(fast_simple_near(-0.004, 0.01).unwrap(), BigRational::zero());
+        assert_eq!(simple_near(-0.004, 0.01).unwrap(), BigRational::zero());
         assert_eq!(
-            fast_simple_near(1234.5678, 0.5).unwrap(),
+            simple_near(1234.5678, 0.5).unwrap(),
             BigRational::from_integer(1235.into())
         );
-        // The exact search agrees on simple cases.
-        let s = simple_near(3.17, 0.01).unwrap();
-        assert_eq!(fast_simple_near(3.17, 0.01).unwrap(), s);
+        // Where the float search gives up (a partial quotient beyond 10^15: an interval
+        // just above an integer), the exact fallback still finds a rational inside.
+        let (v, r) = (1.0 + 2.0 * f64::EPSILON, f64::EPSILON);
+        let (lo, hi) = (v - r, v + r);
+        assert!(simplest_f64(lo, hi).is_none());
+        let x = simple_near(v, r).unwrap();
+        let f = num_traits::ToPrimitive::to_f64(&x).unwrap();
+        assert!(f >= lo && f <= hi, "{x}");
     }
 }

@@ -1,15 +1,15 @@
 //! Owns fan centres: the exact polygon-centre conditions of a Steiner point over a CCW
 //! polygon, the rational vertices of their arrangement ([`Recipe`]s
 //! built in homogeneous integers), and two candidate generators over them, one per phase
-//! ([`polygon_center_candidates`] snaps with [`crate::snap::snap`],
-//! [`center_candidates`] with [`crate::snap::fast_snap`] and disk screens).
+//! ([`polygon_center_candidates`] for construction, [`center_candidates`] for repairs, with
+//! disk screens and a different choice of which arrangement vertices to build).
 
 use nonobtuse_exact::{AngleClass, BigInt, Orientation, Point, angle_at, orient};
 use num_traits::Zero;
 
 use crate::geom::{MAX_CANDIDATE_BITS, poly_scale};
 use crate::screen::{Disk, dot, in_all_f, sub, violations_f64};
-use crate::snap::{fast_snap_if, snap_if};
+use crate::snap::snap_if;
 
 /// Number of edges of the CCW polygon `poly` at which the fan from `x` fails the
 /// polygon-centre conditions (a) x strictly left, (b) x in the perpendicular slab, (c) x
@@ -279,7 +279,7 @@ pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> V
         let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
         let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
         for div in [20.0, 500.0] {
-            if let Some(x) = fast_snap_if(cx, cy, scale / div, &pf, best) {
+            if let Some(x) = snap_if(cx, cy, scale / div, &pf, best) {
                 let v = fan_violations(&x, poly);
                 if v <= best {
                     out.push((v, x));
@@ -300,7 +300,7 @@ pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> V
         let (fx, fy) = recipes[k].1;
         let mut snapped = false;
         for div in [50.0, 1000.0, 50000.0] {
-            if let Some(s) = fast_snap_if(fx, fy, scale / div, &pf, fv)
+            if let Some(s) = snap_if(fx, fy, scale / div, &pf, fv)
                 && s.bit_size() <= MAX_CANDIDATE_BITS
             {
                 let v = fan_violations(&s, poly);

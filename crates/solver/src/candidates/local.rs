@@ -1,6 +1,6 @@
 //! Owns the candidates that fix one obtuse triangle, in two efforts:
 //! [`for_construction`] (Phase A: many kinds, exact circumcentre fallback, threat-driven
-//! fallbacks) and [`for_repair`] (Phase B repairs: the same kinds with cheap snaps, each
+//! fallbacks) and [`for_repair`] (Phase B repairs: the same kinds, each
 //! dropped in floating point unless it lies in every circumdisk a useful point must meet).
 //! They differ in detail because each was tuned with its own phase; unifying them changes
 //! the search, so it is left to a measured change.
@@ -14,7 +14,7 @@ use super::segment::{seg_candidates, segment_candidates};
 use crate::geom::{MAX_CANDIDATE_BITS, circumcenter, foot_inside};
 use crate::ortho::grid_candidate;
 use crate::screen::{Disk, circumcentre_f64, foot_f, in_all_f, tri_disk};
-use crate::snap::{fast_inner_point, fast_snap, inner_point, snap};
+use crate::snap::{inner_point, snap};
 
 /// The constructor's candidates for fixing triangle `t`, in order of preference. `threat`
 /// counts earlier attempts at `t`'s obtuse vertex: from 10 on only the circumcentre, foot,
@@ -303,7 +303,7 @@ pub(crate) fn for_repair(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
     // A simple point near the circumcentre (the exact centre costs more than it helps).
     if let Some((cf, r2)) = own
         && ok(cf)
-        && let Some(s) = fast_snap(cf.0, cf.1, r2.sqrt() / 64.0)
+        && let Some(s) = snap(cf.0, cf.1, r2.sqrt() / 64.0)
     {
         out.push(s);
     }
@@ -311,7 +311,7 @@ pub(crate) fn for_repair(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
         out.push(Point::midpoint(a, b));
     }
     if ok(((qf.0 + af.0 + bf.0) / 3.0, (qf.1 + af.1 + bf.1) / 3.0)) {
-        out.push(fast_inner_point(q, a, b));
+        out.push(inner_point(q, a, b));
     }
     out
 }

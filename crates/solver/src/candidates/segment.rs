@@ -10,7 +10,7 @@ use num_traits::{One, Signed};
 
 use crate::geom::foot_inside;
 use crate::screen::{Disk, dot, fan_edge_ok_f, in_all_f, segment_meets_all, sub};
-use crate::snap::{fast_simplest_f64, simplest_f64};
+use crate::snap::simplest_f64;
 
 /// Points strictly inside the segment ab at which a fan over each chain would be non-obtuse,
 /// as far as floats can tell: for every chain (a list of polygon edges (p, q) seen from the
@@ -198,7 +198,7 @@ pub(crate) fn seg_candidates(
         let w = hi - lo;
         if w > 1e-9 {
             let m = w * 0.05;
-            if let Some((p, q)) = fast_simplest_f64(lo + m, hi - m, 0)
+            if let Some((p, q)) = simplest_f64(lo + m, hi - m)
                 && q != 0
                 && let t = BigRational::new(p.into(), q.into())
                 && t.is_positive()
