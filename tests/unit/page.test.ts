@@ -1,7 +1,7 @@
-import { existsSync, readFileSync } from 'node:fs';
-import { describe, expect, it } from 'vitest';
+import { readFileSync } from 'node:fs';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { describeExample } from '../../web/src/data/gallery';
-import { MAX_STEM, safeStem, solutionFileName } from '../../web/src/io/names';
+import { initNames, safeStem, solutionFileName } from '../../web/src/io/names';
 import { batchTotals, totalsLabel } from '../../web/src/state/batch';
 import { newItem } from '../../web/src/state/items';
 import { startRun } from '../../web/src/state/job';
@@ -32,6 +32,7 @@ describe('search options', () => {
 });
 
 describe('file names from uids', () => {
+  beforeAll(() => initNames(readFileSync(new URL('../../web/src/wasm/nonobtuse_wasm_bg.wasm', import.meta.url))));
   const hostile = ['../../evil/x y', '../x', '/abs/x', 'a/b', '', 'x'.repeat(5000), 'tab\there', 'nul\u0000byte', '..', 'CON', 'com1.txt', 'a\\b', 'trailing.'];
   it('keeps every name flat, visible, short and non-empty', () => {
     for (const uid of hostile) {
@@ -39,7 +40,7 @@ describe('file names from uids', () => {
       expect(name).toMatch(/^[A-Za-z0-9_~-][A-Za-z0-9._~-]*\.solution\.json$/);
       expect(name).not.toContain('/');
       expect(name).not.toContain('..');
-      expect(safeStem(uid).stem.length).toBeLessThanOrEqual(MAX_STEM);
+      expect(solutionFileName(uid).length).toBeLessThanOrEqual(128);
       expect(safeStem(uid).changed).toBe(true);
       expect(/^(con|prn|aux|nul|com\d|lpt\d)(\.|$)/i.test(name)).toBe(false);
     }
@@ -50,9 +51,12 @@ describe('file names from uids', () => {
   });
   it('agrees with the shared vectors of crates/model when they exist', () => {
     const file = new URL('../fixtures/file-names.json', import.meta.url);
-    if (!existsSync(file)) return; // written by the CLI engineer; then both sides must agree
-    const vectors = JSON.parse(readFileSync(file, 'utf8')) as { uid: string; file: string }[];
-    for (const v of vectors) expect(solutionFileName(v.uid)).toBe(v.file);
+    const { vectors } = JSON.parse(readFileSync(file, 'utf8')) as { vectors: { uid: string; name: string; changed: boolean }[] };
+    expect(vectors.length).toBeGreaterThan(10);
+    for (const v of vectors) {
+      expect(solutionFileName(v.uid)).toBe(v.name);
+      expect(safeStem(v.uid).changed).toBe(v.changed);
+    }
   });
 });
 

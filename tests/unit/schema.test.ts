@@ -1,7 +1,9 @@
 import { readFileSync } from 'node:fs';
-import { describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { classify, coordinateToFloat } from '../../web/src/io/schema';
-import { solutionFileName } from '../../web/src/io/names';
+import { initNames, solutionFileName } from '../../web/src/io/names';
+
+beforeAll(() => initNames(readFileSync(new URL('../../web/src/wasm/nonobtuse_wasm_bg.wasm', import.meta.url))));
 
 const instanceText = readFileSync(new URL('../web-fixtures/point-set_10_c04b0024.instance.json', import.meta.url), 'utf8');
 

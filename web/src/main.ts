@@ -1,5 +1,6 @@
 // Bootstrap only: build the app once the DOM is there, and report anything unexpected.
 import { App } from './app';
+import { initNames } from './io/names';
 
 function start(): void {
   try {
@@ -15,5 +16,14 @@ function start(): void {
   }
 }
 
-if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', start);
-else start();
+// The file-name rule lives in the wasm module (io/names.ts); load it before the app starts.
+function boot(): void {
+  initNames().then(start, (err: unknown) => {
+    const msg = document.createElement('p');
+    msg.textContent = `The app could not load its WebAssembly module: ${err instanceof Error ? err.message : String(err)}`;
+    document.body.prepend(msg);
+  });
+}
+
+if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', boot);
+else boot();

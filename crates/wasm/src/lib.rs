@@ -28,6 +28,39 @@ pub fn solver_version() -> String {
     nonobtuse_solver::SOLVER_VERSION.to_string()
 }
 
+/// A solution file name made from an untrusted `instance_uid`: the CLI's rule
+/// (`nonobtuse_model::file_name`), so that the page's downloads and zips are named exactly as
+/// `solve` names its files. `k` ≥ 2 gives the name of the k-th different uid that maps to the
+/// same name in one zip. Returns `{ stem, name, changed }`; `changed` says what was changed
+/// (`null` when the name is `<uid>.solution.json`).
+#[wasm_bindgen(js_name = solutionFileName)]
+pub fn solution_file_name(uid: &str, k: u32) -> Result<JsValue, JsError> {
+    to_js(&file_name_core(uid, k))
+}
+
+/// What [`solution_file_name`] returns, as a plain object.
+#[derive(Debug, Serialize, PartialEq)]
+pub struct FileName {
+    pub stem: String,
+    pub name: String,
+    pub changed: Option<String>,
+}
+
+/// The pure core of [`solution_file_name`].
+pub fn file_name_core(uid: &str, k: u32) -> FileName {
+    let n = nonobtuse_model::file_name::solution_file_name(uid);
+    let name = if k >= 2 {
+        n.numbered(k as usize)
+    } else {
+        n.name
+    };
+    FileName {
+        stem: n.stem,
+        name,
+        changed: n.changed,
+    }
+}
+
 /// A plain JS value (objects, arrays, numbers, strings, null) of a serializable value.
 pub(crate) fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
     value
@@ -49,4 +82,20 @@ pub(crate) fn set(obj: &js_sys::Object, key: &str, value: &JsValue) -> Result<()
 /// A JS error from any displayable error.
 pub(crate) fn js_error(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_names_follow_the_model_rule_and_number_collisions() {
+        let plain = file_name_core("ortho_10_d2723dcc", 1);
+        assert_eq!(plain.name, "ortho_10_d2723dcc.solution.json");
+        assert_eq!(plain.changed, None);
+        let hostile = file_name_core("../x", 3);
+        assert!(!hostile.name.contains('/') && !hostile.name.contains(".."));
+        assert!(hostile.changed.is_some());
+        assert_eq!(hostile.name, format!("{}~3.solution.json", hostile.stem));
+    }
 }

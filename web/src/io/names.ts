@@ -1,38 +1,31 @@
-// File and zip-entry names derived from instance uids: the one place that turns hostile data
-// into a name that stays inside its folder. Until the wasm export of crates/model's
-// `solution_file_name` lands, this is the page's copy of that rule (tests/unit/names.test.ts).
+// File and zip-entry names derived from instance uids. The rule is crates/model's
+// `file_name::solution_file_name`, the one the CLI uses, called through the wasm module, so a
+// download is named exactly as `solve` names its file (vectors: tests/fixtures/file-names.json).
+// The module is initialised once on the main thread (`initNames`) before the app starts.
 
-/** Longest stem kept from a uid (the full uid stays inside the JSON). */
-export const MAX_STEM = 120;
+import init, { solutionFileName as rustFileName } from '../wasm/nonobtuse_wasm.js';
 
-const RESERVED = /^(con|prn|aux|nul|com[0-9¹²³]|lpt[0-9¹²³])$/i;
+type FileName = { stem: string; name: string; changed: string | null };
 
-function fnv1a(s: string): string {
-  let h = 0x811c9dc5;
-  for (let i = 0; i < s.length; i++) {
-    h ^= s.charCodeAt(i);
-    h = Math.imul(h, 0x01000193);
-  }
-  return (h >>> 0).toString(16).padStart(8, '0');
+let ready: Promise<void> | undefined;
+
+/** Loads the wasm module for the name rule (idempotent). `source`: the .wasm bytes (tests). */
+export function initNames(source?: BufferSource): Promise<void> {
+  ready ??= init(source ? { module_or_path: source } : undefined).then(() => undefined);
+  return ready;
 }
 
-/** A safe stem for `uid`, and whether it differs from the uid (then say so to the user). */
+function rule(uid: string, k = 1): FileName {
+  return rustFileName(uid, k) as FileName;
+}
+
+/** A safe stem for `uid`, and whether the name differs from `<uid>.solution.json`. */
 export function safeStem(uid: string): { stem: string; changed: boolean } {
-  // Only portable characters; separators, control characters, spaces and the rest become "_".
-  let stem = uid.replace(/[^A-Za-z0-9._-]/g, '_');
-  // No ".." anywhere, no leading dots: no hidden files, no "." or "..".
-  stem = stem.replace(/\.{2,}/g, '.').replace(/^\.+/, '');
-  if (stem === '') stem = 'unnamed';
-  // Windows device names stay reserved with any extension ("CON.solution.json").
-  const base = stem.split('.')[0] ?? '';
-  if (RESERVED.test(base)) stem = `_${stem}`;
-  if (stem.length > MAX_STEM) stem = `${stem.slice(0, MAX_STEM - 9)}~${fnv1a(uid)}`;
-  // Some file systems drop trailing dots and spaces.
-  stem = stem.replace(/[. ]+$/, '_');
-  return { stem, changed: stem !== uid };
+  const r = rule(uid);
+  return { stem: r.stem, changed: r.changed !== null };
 }
 
-/** `<safe uid>.solution.json`. */
-export function solutionFileName(uid: string): string {
-  return `${safeStem(uid).stem}.solution.json`;
+/** `<safe uid>.solution.json`; `k` ≥ 2: the k-th different uid with that name in one zip. */
+export function solutionFileName(uid: string, k = 1): string {
+  return rule(uid, k).name;
 }

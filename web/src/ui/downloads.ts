@@ -2,7 +2,7 @@
 // of every kept solution, and the SVG of the view. Names come from io/names.ts, and a renamed
 // uid is said in the messages.
 
-import { safeStem } from '../io/names';
+import { safeStem, solutionFileName } from '../io/names';
 import { writeZip } from '../io/zip';
 import { type Candidate, type Item, downloadable } from '../state/items';
 import { download, plural } from './dom';
@@ -33,10 +33,10 @@ export function saveZip(log: Log, items: readonly Item[]): void {
   const files = items.flatMap((it) => {
     const s = downloadable(it);
     if (!s) return [];
-    const { stem, changed } = safeStem(it.uid);
-    let name = `${stem}.solution.json`;
+    const { changed } = safeStem(it.uid);
+    let name = solutionFileName(it.uid);
     // Two uids can share a safe name; neither may overwrite the other.
-    for (let n = 2; used.has(name); n++) name = `${stem}-${n}.solution.json`;
+    for (let n = 2; used.has(name); n++) name = solutionFileName(it.uid, n);
     used.add(name);
     if (changed) log('warn', it.uid, `zip entry named ${name} (the uid is unsafe as a file name; the JSON keeps it)`);
     return [{ name, text: s.json }];
