@@ -936,7 +936,7 @@ describe('nonobtuse web app', () => {
       ]);
       await p.waitForSelector('#verdict[data-state="verified"]');
       const d = await downloadText(p);
-      assert.equal(d.name, '_._evil_x_y.solution.json');
+      assert.equal(d.name, '______evil_x_y.solution.json'); // crates/model's rule, as the CLI names it
       assert.ok(!d.name.includes('/') && !d.name.startsWith('.'), d.name);
       assert.equal(JSON.parse(d.text).instance_uid, crafted);
       assert.ok((await p.$$eval('#messages li.warn', (l) => l.map((x) => x.textContent))).some((t) => /unsafe in file names/.test(t)));
