@@ -19,8 +19,7 @@
 //! [`Worker::receive`] and its run methods, and the coordinator only [`plan`]. The browser
 //! does exactly that: each web worker runs one [`Worker`] through the wasm bindings, and the
 //! page's pool asks a worker's wasm module for the [`plan`] of each round. The meta of a
-//! portfolio's solutions is written by [`PortfolioRun::write_meta`], natively and in the
-//! browser.
+//! portfolio's solutions is a [`RunMeta`](crate::RunMeta), natively and in the browser.
 //!
 //! **Determinism.** With a step budget ([`PortfolioOptions::max_steps`]) rounds end at fixed
 //! step counts (every [`PortfolioOptions::exchange_steps`] steps of each worker), messages
@@ -36,7 +35,7 @@ use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
 use crate::crossover::{CrossoverOptions, crossover_until};
-use crate::{Clock, HistoryPoint, SOLVER_VERSION, Session, SolverError, SolverOptions};
+use crate::{Clock, HistoryPoint, PortfolioMeta, RunMeta, Session, SolverError, SolverOptions};
 
 /// Share of a wall-clock round a worker may spend on crossovers before it restarts.
 const CROSSOVER_SHARE: f64 = 0.25;
@@ -650,126 +649,23 @@ impl Portfolio {
             }
         };
         let o = &self.options;
-        PortfolioRun {
-            seed: o.seed,
-            seeds: self.workers.iter().map(Worker::seed).collect(),
-            time_limit_ms: o.time_limit_ms,
-            max_steps: o.max_steps,
-            exchange: match o.max_steps {
-                Some(_) => Exchange::Steps(o.exchange_steps),
-                None => Exchange::Ms(o.exchange_ms),
-            },
+        let mut m = RunMeta::new(o.seed);
+        m.seeds = Some(self.workers.iter().map(Worker::seed).collect());
+        m.jobs = Some(self.workers.len());
+        m.time_limit_ms = Some(o.time_limit_ms);
+        m.max_steps = o.max_steps;
+        m.steps = self.total_steps();
+        m.warm_start_steiner = self.warm_start;
+        m.portfolio = Some(PortfolioMeta {
+            exchange_steps: o.max_steps.map(|_| o.exchange_steps),
+            exchange_ms: o.max_steps.is_none().then_some(o.exchange_ms),
             crossover: o.crossover,
-            steps: self.total_steps(),
             rounds: self.rounds,
             found_by_worker: index,
-            restarts: self.workers.iter().map(Worker::restarts).sum(),
-            crossovers: self.workers.iter().map(Worker::crossovers).sum(),
-            warm_start_steiner: self.warm_start,
-        }
-        .write_meta(&mut sol.meta);
+            restarts: self.workers.iter().map(Worker::restarts).sum::<u64>(),
+            crossovers: self.workers.iter().map(Worker::crossovers).sum::<u64>(),
+        });
+        m.write_to(&mut sol);
         Some(sol)
-    }
-}
-
-/// When a portfolio's workers exchange solutions.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Exchange {
-    /// Every so many steps of each worker (deterministic).
-    Steps(u64),
-    /// Every so many milliseconds of wall time.
-    Ms(f64),
-}
-
-/// A portfolio run as the meta of its solutions records it, so that it can be replayed:
-/// seeds, jobs, budget, exchange period and steps. One writer for the native portfolio and
-/// the browser's (whose pool fills it in from its members).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PortfolioRun {
-    /// Seed of worker 0.
-    pub seed: u64,
-    /// Every worker's seed (`jobs` is their number).
-    pub seeds: Vec<u64>,
-    /// Wall-clock budget of the whole run in milliseconds (infinite: none).
-    pub time_limit_ms: f64,
-    /// Step budget per worker, if any.
-    pub max_steps: Option<u64>,
-    /// The exchange period.
-    pub exchange: Exchange,
-    /// Crossovers were tried at exchanges.
-    pub crossover: bool,
-    /// Steps of all workers together.
-    pub steps: u64,
-    /// Exchange rounds done.
-    pub rounds: u64,
-    /// Index of the worker whose solution this is.
-    pub found_by_worker: usize,
-    /// Restarts of all workers together.
-    pub restarts: u64,
-    /// Accepted crossovers of all workers together.
-    pub crossovers: u64,
-    /// Steiner count of the solution the run started from, for a warm start.
-    pub warm_start_steiner: Option<usize>,
-}
-
-impl PortfolioRun {
-    /// Replaces `meta` by the record of a search that ran alone (no exchanges): what `solve`
-    /// without `--jobs` records, solver, seed, jobs, budget, steps (and the warm start).
-    pub fn write_solo_meta(&self, meta: &mut serde_json::Map<String, serde_json::Value>) {
-        use serde_json::Value;
-        meta.clear();
-        meta.insert("solver".into(), Value::from(SOLVER_VERSION));
-        meta.insert("seed".into(), Value::from(self.seed));
-        meta.insert("jobs".into(), Value::from(1));
-        meta.insert("time_limit_ms".into(), Value::from(self.time_limit_ms));
-        meta.insert(
-            "max_steps".into(),
-            self.max_steps.map(Value::from).unwrap_or(Value::Null),
-        );
-        meta.insert("steps".into(), Value::from(self.steps));
-        if let Some(k) = self.warm_start_steiner {
-            meta.insert("warm_start_steiner".into(), Value::from(k));
-        }
-    }
-
-    /// Replaces `meta` by the run's record (an unlimited time budget is `null`: JSON has no
-    /// infinity).
-    pub fn write_meta(&self, meta: &mut serde_json::Map<String, serde_json::Value>) {
-        use serde_json::Value;
-        meta.clear();
-        meta.insert("solver".into(), Value::from(SOLVER_VERSION));
-        meta.insert("seed".into(), Value::from(self.seed));
-        meta.insert(
-            "seeds".into(),
-            Value::from(
-                self.seeds
-                    .iter()
-                    .map(|&s| Value::from(s))
-                    .collect::<Vec<_>>(),
-            ),
-        );
-        meta.insert("jobs".into(), Value::from(self.seeds.len()));
-        if self.time_limit_ms.is_finite() {
-            meta.insert("time_limit_ms".into(), Value::from(self.time_limit_ms));
-        } else {
-            meta.insert("time_limit_ms".into(), Value::Null);
-        }
-        meta.insert(
-            "max_steps".into(),
-            self.max_steps.map(Value::from).unwrap_or(Value::Null),
-        );
-        match self.exchange {
-            Exchange::Steps(n) => meta.insert("exchange_steps".into(), Value::from(n)),
-            Exchange::Ms(ms) => meta.insert("exchange_ms".into(), Value::from(ms)),
-        };
-        meta.insert("crossover".into(), Value::from(self.crossover));
-        meta.insert("steps".into(), Value::from(self.steps));
-        meta.insert("rounds".into(), Value::from(self.rounds));
-        meta.insert("found_by_worker".into(), Value::from(self.found_by_worker));
-        meta.insert("restarts".into(), Value::from(self.restarts));
-        meta.insert("crossovers".into(), Value::from(self.crossovers));
-        if let Some(k) = self.warm_start_steiner {
-            meta.insert("warm_start_steiner".into(), Value::from(k));
-        }
     }
 }

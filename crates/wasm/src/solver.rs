@@ -4,8 +4,8 @@
 //! across restarts and the run meta of every solution are decided in Rust.
 
 use nonobtuse_model::{Instance, Solution, parse_instance, parse_solution, solution_to_json};
-use nonobtuse_solver::portfolio::{Exchange, Message, PortfolioRun, Worker};
-use nonobtuse_solver::{Clock, Phase, SOLVER_VERSION, SolverError};
+use nonobtuse_solver::portfolio::{Message, Worker};
+use nonobtuse_solver::{Clock, Phase, PortfolioMeta, RunMeta, SOLVER_VERSION, SolverError};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -200,36 +200,42 @@ impl Member {
     }
 
     /// The member's best solution with the meta that replays its run: seed(s), jobs, budget,
-    /// steps (a group's `steps` are this member's; the pool adds the others' with [`run_meta`]).
+    /// steps (a group's `steps` are this member's; the pool adds the others' with [`run_meta_core`]).
     pub fn best_solution(&self) -> Option<Solution> {
         let mut sol = self.worker.best_solution()?;
-        match self.options.group {
-            Some(_) => self.run().write_meta(&mut sol.meta),
-            None => self.run().write_solo_meta(&mut sol.meta),
-        }
+        self.run().write_to(&mut sol);
         Some(sol)
     }
 
-    fn run(&self) -> PortfolioRun {
-        let seed = self.worker.seed();
-        let (seeds, member, exchange_ms) = match &self.options.group {
-            Some(g) => (g.seeds.clone(), g.member, g.exchange_ms),
-            None => (vec![seed], 0, 0.0),
-        };
-        PortfolioRun {
-            seed: seeds[0],
-            seeds,
-            time_limit_ms: self.options.time_limit_ms.unwrap_or(f64::INFINITY),
-            max_steps: self.options.max_steps,
-            exchange: Exchange::Ms(exchange_ms),
-            crossover: true,
-            steps: self.worker.steps(),
-            rounds: 0,
-            found_by_worker: member,
-            restarts: self.worker.restarts(),
-            crossovers: self.worker.crossovers(),
-            warm_start_steiner: self.warm_start,
+    /// This member's run as `nonobtuse_solver::RunMeta` records it (a job alone: what `solve`
+    /// without `--jobs` writes; a group member: the portfolio's fields as it knows them).
+    fn run(&self) -> RunMeta {
+        let mut m = RunMeta::new(self.worker.seed());
+        m.jobs = Some(1);
+        m.time_limit_ms = self.options.time_limit_ms;
+        m.max_steps = self.options.max_steps;
+        m.steps = self.worker.steps();
+        m.warm_start_steiner = self.warm_start;
+        if let Some(g) = &self.options.group {
+            m.seed = g.seeds[0];
+            m.seeds = Some(g.seeds.clone());
+            m.jobs = Some(g.seeds.len());
+            m.portfolio = Some(PortfolioMeta {
+                exchange_steps: None,
+                exchange_ms: Some(g.exchange_ms),
+                crossover: true,
+                rounds: 0,
+                found_by_worker: g.member,
+                restarts: self.worker.restarts(),
+                crossovers: self.worker.crossovers(),
+            });
         }
+        m
+    }
+
+    /// `(restarts, accepted crossovers)` of this member so far.
+    pub fn counters(&self) -> (u64, u64) {
+        (self.worker.restarts(), self.worker.crossovers())
     }
 }
 
@@ -395,8 +401,8 @@ impl Solver {
 
     /// `{restarts, crossovers}` of this member so far.
     pub fn counters(&self) -> Result<JsValue, JsError> {
-        let r = self.member.run();
-        to_js(&serde_json::json!({ "restarts": r.restarts, "crossovers": r.crossovers }))
+        let (restarts, crossovers) = self.member.counters();
+        to_js(&serde_json::json!({ "restarts": restarts, "crossovers": crossovers }))
     }
 
     /// Ends the search; the best solution stays available.
