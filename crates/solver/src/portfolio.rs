@@ -19,8 +19,7 @@
 //! [`Worker::receive`] and its run methods, and the coordinator only [`plan`]. The browser
 //! does exactly that: each web worker runs one [`Worker`] through the wasm bindings, and the
 //! page's pool asks a worker's wasm module for the [`plan`] of each round. The meta of a
-//! portfolio's solutions is written by [`PortfolioRun::write_meta`], natively and in the
-//! browser.
+//! portfolio's solutions is a [`RunMeta`](crate::RunMeta), natively and in the browser.
 //!
 //! **Determinism.** With a step budget ([`PortfolioOptions::max_steps`]) rounds end at fixed
 //! step counts (every [`PortfolioOptions::exchange_steps`] steps of each worker), messages
@@ -650,109 +649,23 @@ impl Portfolio {
             }
         };
         let o = &self.options;
-        PortfolioRun {
-            seed: o.seed,
-            seeds: self.workers.iter().map(Worker::seed).collect(),
-            time_limit_ms: o.time_limit_ms,
-            max_steps: o.max_steps,
-            exchange: match o.max_steps {
-                Some(_) => Exchange::Steps(o.exchange_steps),
-                None => Exchange::Ms(o.exchange_ms),
-            },
+        let mut m = RunMeta::new(o.seed);
+        m.seeds = Some(self.workers.iter().map(Worker::seed).collect());
+        m.jobs = Some(self.workers.len());
+        m.time_limit_ms = Some(o.time_limit_ms);
+        m.max_steps = o.max_steps;
+        m.steps = self.total_steps();
+        m.warm_start_steiner = self.warm_start;
+        m.portfolio = Some(PortfolioMeta {
+            exchange_steps: o.max_steps.map(|_| o.exchange_steps),
+            exchange_ms: o.max_steps.is_none().then_some(o.exchange_ms),
             crossover: o.crossover,
-            steps: self.total_steps(),
             rounds: self.rounds,
             found_by_worker: index,
-            restarts: self.workers.iter().map(Worker::restarts).sum(),
-            crossovers: self.workers.iter().map(Worker::crossovers).sum(),
-            warm_start_steiner: self.warm_start,
-        }
-        .write_meta(&mut sol.meta);
-        Some(sol)
-    }
-}
-
-/// When a portfolio's workers exchange solutions.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Exchange {
-    /// Every so many steps of each worker (deterministic).
-    Steps(u64),
-    /// Every so many milliseconds of wall time.
-    Ms(f64),
-}
-
-/// A portfolio run as the meta of its solutions records it, so that it can be replayed:
-/// seeds, jobs, budget, exchange period and steps. One writer for the native portfolio and
-/// the browser's (whose pool fills it in from its members).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PortfolioRun {
-    /// Seed of worker 0.
-    pub seed: u64,
-    /// Every worker's seed (`jobs` is their number).
-    pub seeds: Vec<u64>,
-    /// Wall-clock budget of the whole run in milliseconds (infinite: none).
-    pub time_limit_ms: f64,
-    /// Step budget per worker, if any.
-    pub max_steps: Option<u64>,
-    /// The exchange period.
-    pub exchange: Exchange,
-    /// Crossovers were tried at exchanges.
-    pub crossover: bool,
-    /// Steps of all workers together.
-    pub steps: u64,
-    /// Exchange rounds done.
-    pub rounds: u64,
-    /// Index of the worker whose solution this is.
-    pub found_by_worker: usize,
-    /// Restarts of all workers together.
-    pub restarts: u64,
-    /// Accepted crossovers of all workers together.
-    pub crossovers: u64,
-    /// Steiner count of the solution the run started from, for a warm start.
-    pub warm_start_steiner: Option<usize>,
-}
-
-impl PortfolioRun {
-    /// The run's [`RunMeta`]: seeds, jobs, budget, exchange period and steps.
-    pub fn run_meta(&self) -> RunMeta {
-        let mut m = self.solo_run_meta();
-        m.seeds = Some(self.seeds.clone());
-        m.jobs = Some(self.seeds.len());
-        let (exchange_steps, exchange_ms) = match self.exchange {
-            Exchange::Steps(n) => (Some(n), None),
-            Exchange::Ms(ms) => (None, Some(ms)),
-        };
-        m.portfolio = Some(PortfolioMeta {
-            exchange_steps,
-            exchange_ms,
-            crossover: self.crossover,
-            rounds: self.rounds,
-            found_by_worker: self.found_by_worker,
-            restarts: self.restarts,
-            crossovers: self.crossovers,
+            restarts: self.workers.iter().map(Worker::restarts).sum::<u64>(),
+            crossovers: self.workers.iter().map(Worker::crossovers).sum::<u64>(),
         });
-        m
-    }
-
-    /// The [`RunMeta`] of a search that ran alone (no exchanges): what `solve` without
-    /// `--jobs` records (solver, seed, jobs, budget, steps and the warm start).
-    pub fn solo_run_meta(&self) -> RunMeta {
-        let mut m = RunMeta::new(self.seed);
-        m.jobs = Some(1);
-        m.time_limit_ms = Some(self.time_limit_ms);
-        m.max_steps = self.max_steps;
-        m.steps = self.steps;
-        m.warm_start_steiner = self.warm_start_steiner;
-        m
-    }
-
-    /// Replaces `meta` by the run's record.
-    pub fn write_meta(&self, meta: &mut serde_json::Map<String, serde_json::Value>) {
-        *meta = self.run_meta().to_map();
-    }
-
-    /// Replaces `meta` by the record of the search alone ([`Self::solo_run_meta`]).
-    pub fn write_solo_meta(&self, meta: &mut serde_json::Map<String, serde_json::Value>) {
-        *meta = self.solo_run_meta().to_map();
+        m.write_to(&mut sol);
+        Some(sol)
     }
 }
