@@ -574,3 +574,43 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         ExitCode::SUCCESS
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A signal that arrives before a session's next step (the clock then reads +∞ at the
+    /// start and the end of the step) still stops the search and keeps its best. This test
+    /// signals its own process, so nothing else in this binary may depend on signals.
+    #[test]
+    fn a_signal_before_the_next_step_stops_the_search() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/instances/challenge/point-set_80_1675b331.instance.json");
+        let inst =
+            nonobtuse_model::parse_instance(&std::fs::read_to_string(path).unwrap()).unwrap();
+        interrupt::install().unwrap();
+        let kill = std::process::Command::new("kill")
+            .args(["-TERM", &std::process::id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        // The handler runs asynchronously: wait until it has (a bound, not a timing assertion).
+        for _ in 0..1000 {
+            if interrupt::received().is_some() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        assert_eq!(interrupt::received(), Some("SIGTERM"));
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let config = SolveConfig::timed(3600.0, 1);
+            let _ = tx.send(solve_one(&inst, &config, None).map(|s| s.solution.meta));
+        });
+        let meta = rx
+            .recv_timeout(std::time::Duration::from_secs(300))
+            .expect("the search stops after a signal")
+            .unwrap();
+        assert_eq!(meta["interrupted"], serde_json::json!("SIGTERM"));
+    }
+}
