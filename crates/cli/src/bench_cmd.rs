@@ -302,7 +302,7 @@ fn write_curve(path: &Path, rows: &[Row], time_s: f64) -> Result<(), String> {
             ));
         }
     }
-    std::fs::write(path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::output::write_atomic(path, &csv)?;
     println!();
     println!(
         "anytime: instances non-obtuse by time t, the sum of their best Steiner counts, and the \

@@ -493,4 +493,19 @@ mod tests {
             ModelError::TooLarge { .. }
         ));
     }
+
+    /// Found by the fuzzer (examples/fuzz.rs): an integer in `meta` too big for u64 is read
+    /// as a float, and without correctly rounded float parsing writing and re-reading it
+    /// changed its value.
+    #[test]
+    fn meta_numbers_round_trip_exactly() {
+        let json = r#"{"content_type":"CG_SHOP_2025_Solution","edges":[],"instance_uid":"t",
+            "meta":{"fixture":18446744446744073709551615,"f":0.1,"g":1.7976931348623157e308,
+            "h":-2.2250738585072014e-308,"i":123456789012345678901234567890},
+            "steiner_points_x":[],"steiner_points_y":[]}"#;
+        let s = parse_solution(json).unwrap();
+        let again = parse_solution(&solution_to_json(&s)).unwrap();
+        assert_eq!(again, s);
+        assert_eq!(solution_to_json(&again), solution_to_json(&s));
+    }
 }
