@@ -221,6 +221,12 @@ export class SolverPool {
     if (reply.type === 'finished' || reply.type === 'error') {
       slot.jobId = undefined;
     }
+    if (reply.type === 'reported') {
+      // A job searched alone answers `report` (see `report`) with its verified best: the page
+      // keeps it as a `best` reply, as it does a group's.
+      if (reply.best) this.events.reply(id, { type: 'best', id, ...reply.best });
+      return;
+    }
     this.events.reply(id, reply);
     this.dispatch();
   }
