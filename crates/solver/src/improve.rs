@@ -711,15 +711,15 @@ impl Improver {
 }
 
 /// Circumdisks (f64 centre and squared radius) of the obtuse region triangles.
-fn obtuse_disks(cdt: &Cdt) -> Vec<Disk> {
+pub(crate) fn obtuse_disks(cdt: &Cdt) -> Vec<Disk> {
     cdt.obtuse_iter().filter_map(|t| tri_disk(cdt, t)).collect()
 }
 
 /// A disk as (f64 centre, squared radius).
-type Disk = ((f64, f64), f64);
+pub(crate) type Disk = ((f64, f64), f64);
 
 /// The circumdisk of triangle `t` in floating point.
-fn tri_disk(cdt: &Cdt, t: TriId) -> Option<Disk> {
+pub(crate) fn tri_disk(cdt: &Cdt, t: TriId) -> Option<Disk> {
     let [a, b, c] = cdt.triangle_points(t).map(|p| p.to_f64());
     let (bx, by) = (b.0 - a.0, b.1 - a.1);
     let (cx, cy) = (c.0 - a.0, c.1 - a.1);
@@ -735,7 +735,7 @@ fn tri_disk(cdt: &Cdt, t: TriId) -> Option<Disk> {
 }
 
 /// `(x, y)` lies in every disk (closed, with the slack of [`in_all_disks`]).
-fn in_all_f(x: (f64, f64), disks: &[Disk]) -> bool {
+pub(crate) fn in_all_f(x: (f64, f64), disks: &[Disk]) -> bool {
     disks
         .iter()
         .all(|&(c, r2)| (x.0 - c.0).powi(2) + (x.1 - c.1).powi(2) <= r2 * (1.0 + 1e-6))
@@ -1019,7 +1019,7 @@ fn insert_hint(cdt: &mut Cdt, p: Point, hint: Option<TriId>) -> bool {
 
 /// Drops oversized candidates, sorts by bit size (stable, deterministic) and removes
 /// duplicates.
-fn tidy(mut cands: Vec<Point>) -> Vec<Point> {
+pub(crate) fn tidy(mut cands: Vec<Point>) -> Vec<Point> {
     cands.retain(|p| p.bit_size() <= MAX_CANDIDATE_BITS);
     cands.sort_by(|a, b| a.bit_size().cmp(&b.bit_size()).then(a.cmp(b)));
     cands.dedup();
@@ -1027,7 +1027,7 @@ fn tidy(mut cands: Vec<Point>) -> Vec<Point> {
 }
 
 /// Splits a set of triangles into parts connected across unconstrained edges.
-fn components(cdt: &Cdt, tris: &[TriId]) -> Vec<Vec<TriId>> {
+pub(crate) fn components(cdt: &Cdt, tris: &[TriId]) -> Vec<Vec<TriId>> {
     let mut sorted = tris.to_vec();
     sorted.sort_unstable();
     sorted.dedup();
@@ -1104,7 +1104,7 @@ fn boundary_cycle(cdt: &Cdt, comp: &[TriId]) -> Option<Vec<VertexId>> {
 /// parts (seen by the adjacent parts).
 ///
 /// Only points in every disk of `need` can help (floating-point prefilter; empty: no filter).
-fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<Point> {
+pub(crate) fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<Point> {
     let mut out: Vec<Point> = Vec::new();
     if hole.is_empty() {
         return out;
@@ -1173,7 +1173,7 @@ fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<Point> {
 /// A point outside `t`'s circumdisk leaves `t` as it is, and only points in every disk of
 /// `need` can help the caller: others are dropped in floating point before they are built
 /// exactly (the exact construction dominates the cost of a failed move).
-fn local_candidates(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
+pub(crate) fn local_candidates(cdt: &Cdt, t: TriId, need: &[Disk]) -> Vec<Point> {
     let mut out = Vec::new();
     let Some(k) = cdt.obtuse_corner(t) else {
         return out;

@@ -31,6 +31,7 @@
 mod cost;
 pub mod crossover;
 mod engine;
+pub mod exhaustive;
 pub mod geom;
 pub mod improve;
 mod ortho;
