@@ -2,16 +2,27 @@
 //! against the normal solver, one table row per instance file.
 //!
 //! `cargo run --release -p nonobtuse-solver --example small_search -- [--seeds N]
-//! [--steps S] [--cluster M] [--cluster-nodes C] [--nodes T] [--scratch X] [--best CSV] FILE...`
+//! [--steps S] [--cluster M] [--cluster-nodes C] [--nodes T] [--scratch X] [--plateau P] [--best CSV] FILE...`
 //!
 //! Columns: uid, n, best known (from `--best`, the reference CSV), the normal solver's best
-//! over the seeds, the search's result, its node count and CPU-independent wall time.
+//! over the seeds, the search's result, its node count, wall and CPU seconds.
 //! Every result is checked by the independent verifier; a failure is printed as such.
 
 use std::collections::HashMap;
 use std::time::Instant;
 
 use nonobtuse_solver::exhaustive::{SmallOptions, solve_small};
+
+/// CPU seconds of this process (Linux `/proc`; None elsewhere): wall time means little on a
+/// shared machine.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are the 12th and 13th.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
 
 fn main() {
     let mut o = SmallOptions::default();
@@ -33,6 +44,7 @@ fn main() {
             "--cluster-nodes" => o.cluster_nodes = val("--cluster-nodes"),
             "--nodes" => o.max_nodes = val("--nodes"),
             "--scratch" => o.scratch_nodes = val("--scratch"),
+            "--plateau" => o.plateau_moves = val("--plateau") as usize,
             "--best" => best_csv = args.next(),
             _ => files.push(a),
         }
@@ -49,7 +61,7 @@ fn main() {
             }
         }
     }
-    println!("uid\tn\tbest\tnormal\tsearch\tnodes\ttime_s");
+    println!("uid\tn\tbest\tnormal\tsearch\tnodes\twall_s\tcpu_s");
     let (mut sb, mut sn, mut ss) = (0, 0, 0);
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap_or_else(|e| panic!("{f}: {e}"));
@@ -61,6 +73,7 @@ fn main() {
             }
         };
         let t0 = Instant::now();
+        let c0 = cpu_seconds();
         let r = match solve_small(&inst, &o) {
             Ok(r) => r,
             Err(e) => {
@@ -69,6 +82,7 @@ fn main() {
             }
         };
         let secs = t0.elapsed().as_secs_f64();
+        let cpu = c0.zip(cpu_seconds()).map(|(a, b)| b - a);
         let count = match &r.solution {
             Some(sol) => {
                 let rep = nonobtuse_verify::verify(&inst, sol);
@@ -85,14 +99,15 @@ fn main() {
         sn += r.normal_best.unwrap_or(0);
         ss += r.solution.as_ref().map_or(0, |s| s.steiner.len());
         println!(
-            "{}\t{}\t{}\t{}\t{}\t{}\t{:.2}",
+            "{}\t{}\t{}\t{}\t{}\t{}\t{:.2}\t{}",
             inst.uid,
             inst.points.len(),
             b.map_or("-".to_string(), |b| b.to_string()),
             r.normal_best.map_or("-".to_string(), |b| b.to_string()),
             count,
             r.stats.nodes,
-            secs
+            secs,
+            cpu.map_or("-".to_string(), |c| format!("{c:.2}"))
         );
     }
     println!("total\t\t{sb}\t{sn}\t{ss}");

@@ -74,6 +74,15 @@ pub struct Search {
     call_limit: u64,
     /// The current call ran out of nodes (its failures prove nothing).
     aborted: bool,
+    /// Extra candidates of the current call (the points a cluster move deleted): those in
+    /// a target's circumdisk join its candidates, so a re-solve can keep some of them.
+    pool: Vec<Point>,
+    /// Non-obtuse states (Steiner-set hashes) that do not count as completions: a plateau
+    /// move must end somewhere new.
+    forbid: Vec<u64>,
+    /// Plateau moves (re-solves with as many points, to a state not seen before) that
+    /// [`Search::improve`] may make when no cluster improves.
+    pub plateau_moves: usize,
     stats: SearchStats,
 }
 
@@ -111,6 +120,9 @@ impl Search {
             max_nodes,
             call_limit: u64::MAX,
             aborted: false,
+            pool: Vec::new(),
+            forbid: Vec::new(),
+            plateau_moves: 0,
             stats: SearchStats::default(),
         }
     }
@@ -150,8 +162,12 @@ impl Search {
         }
     }
 
+    fn solved(&self, cdt: &Cdt) -> bool {
+        cdt.obtuse_count() == 0 && !self.forbid.contains(&cdt.steiner_hash())
+    }
+
     fn dfs(&mut self, cdt: &mut Cdt, budget: usize) -> bool {
-        if cdt.obtuse_count() == 0 {
+        if self.solved(cdt) {
             return true;
         }
         if budget == 0 || self.out_of_nodes() {
@@ -174,7 +190,7 @@ impl Search {
             let cp = cdt.checkpoint();
             let before = cdt.steiner_count();
             if cdt.insert(p.clone()).is_ok() && cdt.steiner_count() > before {
-                if cdt.obtuse_count() == 0 {
+                if self.solved(cdt) {
                     cdt.commit(cp);
                     return true;
                 }
@@ -201,7 +217,8 @@ impl Search {
                 return false;
             }
         }
-        if !self.aborted {
+        // Failures with forbidden completions prove nothing for later calls.
+        if !self.aborted && self.forbid.is_empty() {
             let e = self.failed.entry(key).or_insert(0);
             *e = (*e).max(budget);
         }
@@ -233,6 +250,17 @@ impl Search {
                     c.extend(hole_candidates(cdt, &hole, &need));
                 }
             }
+            if let Some((cf, r2)) = tri_disk(cdt, t) {
+                c.extend(
+                    self.pool
+                        .iter()
+                        .filter(|p| {
+                            let (x, y) = p.to_f64();
+                            (x - cf.0).powi(2) + (y - cf.1).powi(2) <= r2 * (1.0 + 1e-6)
+                        })
+                        .cloned(),
+                );
+            }
             let c = tidy(c);
             // A triangle without candidates of its own may still fall to another's points.
             if !c.is_empty() && best.as_ref().is_none_or(|b| c.len() < b.len()) {
@@ -250,49 +278,97 @@ impl Search {
         if cdt.obtuse_count() != 0 {
             return 0;
         }
-        let mut saved = 0;
-        'outer: loop {
-            for m in 1..=max_cluster {
-                let steiner = cdt.steiner_vertices();
-                if steiner.len() < m {
-                    break;
+        let start = cdt.steiner_count();
+        let mut visited: Vec<u64> = vec![cdt.steiner_hash()];
+        let mut plateau_left = self.plateau_moves;
+        // Plateau moves keep the count, so wherever the walk ends is as good as its start.
+        loop {
+            match self.cluster_pass(cdt, max_cluster, cluster_nodes, false, &visited) {
+                Pass::Improved => {
+                    visited.push(cdt.steiner_hash());
+                    continue;
                 }
-                let mut seen: Vec<Vec<VertexId>> = Vec::new();
-                for &s in &steiner {
-                    if self.stats.nodes >= self.max_nodes {
-                        self.stats.exhausted = true;
-                        break 'outer;
-                    }
-                    let mut cluster = nearest(cdt, s, &steiner, m);
-                    cluster.sort_unstable();
-                    if seen.contains(&cluster) {
-                        continue;
-                    }
-                    seen.push(cluster.clone());
-                    let before = cdt.steiner_count();
-                    let cp = cdt.checkpoint();
-                    if cluster.iter().any(|&v| cdt.remove(v).is_err()) {
-                        cdt.rollback(cp);
-                        continue;
-                    }
-                    self.stats.clusters += 1;
-                    let budget = m - 1;
-                    if self.complete_within(cdt, budget, cluster_nodes)
-                        && cdt.steiner_count() < before
-                    {
-                        cdt.commit(cp);
-                        saved += before - cdt.steiner_count();
-                        self.stats.saved = saved as u64;
-                        continue 'outer;
-                    }
-                    cdt.rollback(cp);
-                }
+                Pass::OutOfNodes => break,
+                Pass::Nothing => {}
             }
-            break;
+            if plateau_left == 0 {
+                break;
+            }
+            plateau_left -= 1;
+            if !matches!(
+                self.cluster_pass(cdt, max_cluster, cluster_nodes, true, &visited),
+                Pass::Improved
+            ) {
+                break;
+            }
+            visited.push(cdt.steiner_hash());
         }
         self.call_limit = u64::MAX;
+        self.pool.clear();
+        let saved = start.saturating_sub(cdt.steiner_count());
+        self.stats.saved += saved as u64;
         saved
     }
+
+    /// One pass over the clusters of 1 to `max_cluster` nearby Steiner points: the first
+    /// re-solve with one point fewer (or, with `plateau`, as many points, ending in a state
+    /// not in `visited`) is kept.
+    fn cluster_pass(
+        &mut self,
+        cdt: &mut Cdt,
+        max_cluster: usize,
+        cluster_nodes: u64,
+        plateau: bool,
+        visited: &[u64],
+    ) -> Pass {
+        let first = if plateau { 2 } else { 1 };
+        for m in first..=max_cluster {
+            let steiner = cdt.steiner_vertices();
+            if steiner.len() < m {
+                break;
+            }
+            let mut seen: Vec<Vec<VertexId>> = Vec::new();
+            for &s in &steiner {
+                if self.stats.nodes >= self.max_nodes {
+                    self.stats.exhausted = true;
+                    return Pass::OutOfNodes;
+                }
+                let mut cluster = nearest(cdt, s, &steiner, m);
+                cluster.sort_unstable();
+                if seen.contains(&cluster) {
+                    continue;
+                }
+                seen.push(cluster.clone());
+                let before = cdt.steiner_count();
+                let cp = cdt.checkpoint();
+                self.pool = cluster.iter().map(|&v| cdt.point(v).clone()).collect();
+                if cluster.iter().any(|&v| cdt.remove(v).is_err()) {
+                    cdt.rollback(cp);
+                    continue;
+                }
+                self.stats.clusters += 1;
+                let budget = if plateau { m } else { m - 1 };
+                if plateau {
+                    self.forbid = visited.to_vec();
+                }
+                let found = self.complete_within(cdt, budget, cluster_nodes);
+                self.forbid.clear();
+                if found && (plateau || cdt.steiner_count() < before) {
+                    cdt.commit(cp);
+                    return Pass::Improved;
+                }
+                cdt.rollback(cp);
+            }
+        }
+        Pass::Nothing
+    }
+}
+
+/// The outcome of one cluster pass.
+enum Pass {
+    Improved,
+    Nothing,
+    OutOfNodes,
 }
 
 /// `part` plus the region triangles across its unconstrained edges.
@@ -338,10 +414,12 @@ pub struct SmallOptions {
     pub max_cluster: usize,
     /// States per cluster re-solve.
     pub cluster_nodes: u64,
-    /// States over the whole call.
+    /// States of the cluster re-solves over the whole call (shared equally by the restarts).
     pub max_nodes: u64,
     /// States for the search from the input triangulation (0: skip it).
     pub scratch_nodes: u64,
+    /// Plateau moves per improvement run (see [`Search::plateau_moves`]).
+    pub plateau_moves: usize,
 }
 
 impl Default for SmallOptions {
@@ -353,6 +431,7 @@ impl Default for SmallOptions {
             cluster_nodes: 400,
             max_nodes: 40_000,
             scratch_nodes: 0,
+            plateau_moves: 30,
         }
     }
 }
@@ -376,6 +455,7 @@ pub fn solve_small(
     options: &SmallOptions,
 ) -> Result<SmallResult, SolverError> {
     let mut search = Search::new(options.max_nodes);
+    search.plateau_moves = options.plateau_moves;
     let mut best: Option<Cdt> = None;
     let mut normal_best: Option<usize> = None;
     for &seed in &options.seeds {
@@ -398,6 +478,9 @@ pub fn solve_small(
                 message,
             }
         })?;
+        // Each restart gets an equal share of the states, so early ones cannot starve the rest.
+        let share = options.max_nodes / options.seeds.len().max(1) as u64;
+        search.max_nodes = search.stats.nodes.saturating_add(share);
         search.improve(&mut cdt, options.max_cluster, options.cluster_nodes);
         if best
             .as_ref()
@@ -406,6 +489,7 @@ pub fn solve_small(
             best = Some(cdt);
         }
     }
+    search.max_nodes = u64::MAX;
     if options.scratch_nodes > 0 {
         let mut cdt = Cdt::new(
             instance.points.clone(),

@@ -29,6 +29,7 @@ fn small_options() -> SmallOptions {
         cluster_nodes: 200,
         max_nodes: 5_000,
         scratch_nodes: 500,
+        plateau_moves: 3,
     }
 }
 
