@@ -425,11 +425,14 @@ pub struct SmallOptions {
 impl Default for SmallOptions {
     fn default() -> Self {
         SmallOptions {
-            seeds: vec![0, 1, 2, 3],
-            steps: 1500,
+            // Two restarts of 3,000 steps beat four of 1,500 on the 13 challenge instances
+            // with n <= 20 that were above the best known (204 against 208 points), and 4,500
+            // steps gained one more point at up to 7 CPU seconds.
+            seeds: vec![0, 1],
+            steps: 3000,
             max_cluster: 4,
             cluster_nodes: 400,
-            max_nodes: 40_000,
+            max_nodes: 24_000,
             scratch_nodes: 0,
             plateau_moves: 30,
         }
