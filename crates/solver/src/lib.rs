@@ -43,6 +43,7 @@ mod cost;
 pub mod crossover;
 mod engine;
 mod error;
+pub mod exhaustive;
 mod geom;
 mod meta;
 mod moves;
