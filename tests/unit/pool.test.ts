@@ -131,6 +131,20 @@ describe('SolverPool', () => {
     expect(pool.stop(9)).toBe('unknown');
   });
 
+  it('asks a lone job for its best and passes the verified answer on as a kept best', () => {
+    const { pool, replies } = setup(1);
+    pool.enqueue(spec(1));
+    const w = FakeWorker.all[0]!;
+    pool.report(1);
+    expect(w.sent.at(-1)).toEqual({ type: 'report', id: 1 });
+    const verified = { report: { valid: true }, steiner: 1 } as never;
+    w.reply({ type: 'reported', id: 1, round: 0, summary: { bestSteiner: 1, finished: false }, best: { solutionJson: '{}', verified } });
+    expect(replies.at(-1)).toEqual([1, 'best']);
+    // Nothing verified yet: nothing is passed on.
+    const before = replies.length;
+    w.reply({ type: 'reported', id: 1, round: 0, summary: { bestSteiner: null, finished: false }, best: null });
+    expect(replies.length).toBe(before);
+  });
   it('routes controls, pace and live flags to the right worker', () => {
     const { pool } = setup(2);
     pool.setLive(2);
