@@ -313,7 +313,9 @@ impl Session {
             }
         }
         self.elapsed_ms = base + (clock.now_ms() - start);
-        if self.elapsed_ms >= self.options.time_limit_ms {
+        // A clock that jumped to +∞ (the CLI's answer to a signal) makes the elapsed time NaN
+        // (∞ − ∞): that stops the session too, instead of leaving it neither running nor done.
+        if self.elapsed_ms.is_nan() || self.elapsed_ms >= self.options.time_limit_ms {
             self.stopped = true;
         }
         self.progress()

@@ -315,3 +315,34 @@ fn a_thousand_point_set_makes_steady_progress() {
     assert!(report.obtuse_triangles <= p.obtuse);
     assert_eq!(report.steiner_points, sol.steiner.len());
 }
+
+/// A clock that reads +∞, as the CLI's clock does after SIGINT/SIGTERM.
+struct AtInfinity;
+
+impl nonobtuse_solver::Clock for AtInfinity {
+    fn now_ms(&self) -> f64 {
+        f64::INFINITY
+    }
+}
+
+#[test]
+fn a_clock_at_infinity_stops_the_session_and_keeps_its_best() {
+    let instance = challenge("point-set_10_c04b0024");
+    let mut s = Session::new(&instance, SolverOptions::default()).unwrap();
+    let p = s.step(&AtInfinity, 50.0);
+    assert!(
+        p.done,
+        "a session whose clock reads +inf is done after one call"
+    );
+    let before = s.progress().steps;
+    s.step(&AtInfinity, 50.0);
+    assert_eq!(
+        s.progress().steps,
+        before,
+        "a done session does no more steps"
+    );
+    let sol = s
+        .best_solution()
+        .expect("the state so far is still offered");
+    assert_eq!(sol.instance_uid, instance.uid);
+}
