@@ -3,7 +3,10 @@
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+
+mod common;
+use common::{challenge, nonobtuse, s, text};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -11,12 +14,6 @@ fn repo() -> PathBuf {
 
 fn fixtures() -> PathBuf {
     repo().join("tests/fixtures")
-}
-
-fn challenge(uid: &str) -> PathBuf {
-    repo()
-        .join("../shared/instances/challenge")
-        .join(format!("{uid}.instance.json"))
 }
 
 const SMALL: [&str; 5] = [
@@ -27,26 +24,8 @@ const SMALL: [&str; 5] = [
     "point-set_10_7451a2a9",
 ];
 
-fn nonobtuse(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nonobtuse"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nonobtuse-batch-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+    common::temp_dir_of("batch", name)
 }
 
 fn small_instances(dir: &Path) {

@@ -8,33 +8,11 @@ use std::process::{Command, Output, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
-fn challenge(uid: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/instances/challenge")
-        .join(format!("{uid}.instance.json"))
-}
-
-fn nonobtuse(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nonobtuse"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+mod common;
+use common::{challenge, nonobtuse, s, text};
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("nonobtuse-hardening-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+    common::temp_dir_of("hardening", name)
 }
 
 fn no_panic(out: &Output) {
