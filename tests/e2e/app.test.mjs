@@ -770,6 +770,8 @@ describe('nonobtuse web app', () => {
       await p.waitForSelector('#verdict[data-state="verified"]');
       assert.match(await p.getAttribute('#verdict', 'data-source'), /restored$/);
       assert.equal((await downloadText(p)).text, kept.text, 'the restored download is the same file');
+      // The last run's plot comes back too.
+      assert.ok(Number(await p.getAttribute('#plot', 'data-points')) >= 1, 'the plot survives the reload');
       await p.screenshot({ path: join(OUT, 'restored.png') });
       // Forget it: after the next reload nothing is restored.
       await p.click('#clear-store');
@@ -817,6 +819,10 @@ describe('nonobtuse web app', () => {
       assert.ok(Number(await p.getAttribute('#verdict', 'data-steiner')) <= Number(steiner));
       const d = await downloadText(p);
       cliVerify(join(FIX, CHALLENGE[0]), d.file);
+      // Run numbers go on after the reload: the next run is run 2, never a second "run 1".
+      await p.fill('#budget', '1');
+      await p.click('#start');
+      await p.waitForFunction(() => /^run 2 \(/.test(document.getElementById('s-source')?.textContent ?? ''), null, { timeout: 30_000 });
       assert.deepEqual(fresh.errors, []);
     } finally {
       await fresh.close();

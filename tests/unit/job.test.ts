@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { type Item, downloadable, newItem } from '../../web/src/state/items';
-import { applyReply, better, importFile, offer, startRun, verdictOf } from '../../web/src/state/job';
+import { applyReply, better, importFile, offer, restoreRuns, startRun, verdictOf } from '../../web/src/state/job';
 import { badgeOf, chooseShown } from '../../web/src/state/scene';
 import type { InstanceDrawing, Progress, Report, Reply, Snapshot, Verified } from '../../web/src/worker/protocol';
 
@@ -202,5 +202,21 @@ describe('compare', () => {
     expect(c.shared).toBe(1);
     expect(c.a).toMatchObject({ steiner: 3, obtuse: 0, own: 2 });
     expect(c.b).toMatchObject({ steiner: 2, obtuse: 1, own: 1 });
+  });
+});
+
+describe('runs after a reload', () => {
+  it('numbers the next run after the stored ones and keeps the stored plot, owned by no job', () => {
+    const stored = startRun(startRun(newItem(1, 'f', '{}', drawing), { jobId: 1, seed: 1, budgetMs: 1000 }), { jobId: 2, seed: 4, budgetMs: 2000 });
+    const history = [{ ms: 5, obtuse: 3, steiner: 9, best: null }, { ms: 40, obtuse: 0, steiner: 7, best: 7 }];
+    const run = { ...stored.run!, history };
+    const fresh = newItem(7, 'f', '{}', drawing);
+    const back = restoreRuns(fresh, stored.runs, run);
+    expect(back.runs).toBe(2);
+    expect(back.run?.history).toEqual(history);
+    expect(back.run?.jobId).toBe(-1);
+    expect(startRun(back, { jobId: 1, seed: 1, budgetMs: 1000 }).run?.n).toBe(3);
+    // An older record (no runs stored) changes nothing.
+    expect(restoreRuns(fresh, undefined, undefined)).toBe(fresh);
   });
 });

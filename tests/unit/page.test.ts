@@ -139,5 +139,12 @@ describe('stored records', () => {
     expect(validRecord({ ...ok, uid: 3 })).toBe(false);
     expect(validRecord({ ...ok, instance: '{}' })).toBe(false);
     expect(validRecord(null)).toBe(false);
+    const run = { n: 2, jobId: 5, seed: 1, budgetMs: 1000, from: undefined, firstNonObtuseMs: 12, history: [{ ms: 1, obtuse: 2, steiner: 3, best: null }] };
+    expect(validRecord({ ...ok, runs: 2, run })).toBe(true);
+    expect(validRecord({ ...ok, runs: -1 })).toBe(false);
+    expect(validRecord({ ...ok, runs: 1.5 })).toBe(false);
+    expect(validRecord({ ...ok, run: { ...run, history: [{ ms: 'x', obtuse: 0, steiner: 0, best: null }] } })).toBe(false);
+    expect(validRecord({ ...ok, run: { ...run, history: 'many' } })).toBe(false);
+    expect(validRecord({ ...ok, run: { ...run, n: null } })).toBe(false);
   });
 });

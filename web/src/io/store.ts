@@ -2,7 +2,7 @@
 // reload, a crash or a closed tab loses nothing. Every call reports failure as a value (private
 // mode, quota, disabled storage) and never throws into the page.
 
-import type { Origin } from '../state/items';
+import type { HistoryPoint, Origin, Run } from '../state/items';
 
 export interface StoredInstance {
   uid: string;
@@ -14,6 +14,10 @@ export interface StoredInstance {
   savedAt: number;
   /** the kept solution (official JSON) and where it came from; re-verified on restore */
   kept?: { json: string; origin: Origin } | undefined;
+  /** solver runs started so far, so that run numbers go on after a reload */
+  runs?: number | undefined;
+  /** the last run (its counts over time feed the plot) */
+  run?: Run | undefined;
 }
 
 const DB = 'nonobtuse';
@@ -95,10 +99,39 @@ export function validRecord(v: unknown): v is StoredInstance {
   const r = v as Record<string, unknown>;
   if (typeof r['uid'] !== 'string' || typeof r['name'] !== 'string' || !(r['instance'] instanceof Blob)) return false;
   if (typeof r['savedAt'] !== 'number') return false;
+  if (r['runs'] !== undefined && !(Number.isSafeInteger(r['runs']) && (r['runs'] as number) >= 0)) return false;
+  if (r['run'] !== undefined && !validRun(r['run'])) return false;
   const k = r['kept'];
   if (k === undefined) return true;
   if (typeof k !== 'object' || k === null) return false;
   const kr = k as Record<string, unknown>;
   const o = kr['origin'] as Record<string, unknown> | undefined;
   return typeof kr['json'] === 'string' && typeof o === 'object' && o !== null && (o['kind'] === 'run' || o['kind'] === 'file');
+}
+
+function finite(v: unknown): v is number {
+  return typeof v === 'number' && Number.isFinite(v);
+}
+
+function validPoint(v: unknown): v is HistoryPoint {
+  if (typeof v !== 'object' || v === null) return false;
+  const p = v as Record<string, unknown>;
+  return finite(p['ms']) && finite(p['obtuse']) && finite(p['steiner']) && (p['best'] === null || finite(p['best']));
+}
+
+function validRun(v: unknown): v is Run {
+  if (typeof v !== 'object' || v === null) return false;
+  const r = v as Record<string, unknown>;
+  const h = r['history'];
+  return (
+    Number.isSafeInteger(r['n']) &&
+    finite(r['jobId']) &&
+    finite(r['seed']) &&
+    finite(r['budgetMs']) &&
+    (r['from'] === undefined || typeof r['from'] === 'string') &&
+    (r['firstNonObtuseMs'] === null || finite(r['firstNonObtuseMs'])) &&
+    Array.isArray(h) &&
+    h.length <= 100_000 &&
+    h.every(validPoint)
+  );
 }

@@ -8,7 +8,7 @@
 // `other`, shown and downloadable only on request.
 
 import type { Report, Reply } from '../worker/protocol';
-import { type Candidate, type HistoryPoint, type Item, type Origin, countsLabel } from './items';
+import { type Candidate, type HistoryPoint, type Item, type Origin, type Run, countsLabel } from './items';
 
 export type NoteKind = 'info' | 'warn' | 'error';
 export interface Note {
@@ -249,6 +249,16 @@ export function importFile(item: Item, name: string, json: string, verified: Can
 export function restore(item: Item, cand: Candidate): Item {
   const o = offer(item, { ...cand, restored: true });
   return o.kept ? { ...o.item, status: statusOfKept(o.item) } : item;
+}
+
+/** Puts back the run count and the last run (for its plot) after a reload, so the next run is
+ * numbered after the stored ones and "run 2" never names two different runs. A run that was
+ * going on when the page closed is shown as ended (nothing runs it any more). */
+export function restoreRuns(item: Item, runs: number | undefined, run: Run | undefined): Item {
+  const n = Math.max(item.runs, runs ?? 0, run?.n ?? 0);
+  if (n === item.runs && !run) return item;
+  // jobId -1: no job of this page owns the stored run, so no reply can reach it.
+  return { ...item, runs: n, run: item.run ?? (run && { ...run, jobId: -1 }) };
 }
 
 /** The search just reached the best known count (non-obtuse, at most `best` Steiner points). */

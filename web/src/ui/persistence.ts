@@ -5,7 +5,7 @@
 
 import { type StoredInstance, Store, validRecord } from '../io/store';
 import type { Item } from '../state/items';
-import { restore } from '../state/job';
+import { restore, restoreRuns } from '../state/job';
 import { $, plural, setText } from './dom';
 import type { Host } from './host';
 import type { Loading } from './loading';
@@ -62,6 +62,8 @@ export class Persistence {
       instance: blob,
       savedAt: Date.now(),
       kept: item.kept ? { json: item.kept.json, origin: item.kept.origin } : undefined,
+      runs: item.runs,
+      run: item.run,
     };
     void store.put(rec).then((r) => {
       if (!r.ok) this.failed(`could not store ${item.uid}`, r.error);
@@ -88,6 +90,8 @@ export class Persistence {
       if (typeof item === 'string') continue;
       this.blobs.set(item.drawing, rec.instance);
       instances++;
+      const withRuns = this.host.item(item.key);
+      if (withRuns) this.host.put(restoreRuns(withRuns, rec.runs, rec.run));
       if (!rec.kept) continue;
       const v = await this.loading.verify(rec.name, item, rec.kept.json);
       if (!v || !v.report.valid) {
