@@ -50,6 +50,27 @@ describe('zip in', () => {
     expect(() => readZip('cut.zip', cut)).toThrow(/not a readable zip/);
   });
 
+  it('a zip that understates an entry size never yields more bytes than it claimed', () => {
+    // A zip bomb can lie in its directory: claim 16 bytes for an entry that inflates to 200 kB.
+    const big = `{"pad":"${'x'.repeat(200_000)}"}`;
+    const bytes = zipSync({ 'liar.json': strToU8(big) }, { level: 9 });
+    const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    let patched = 0;
+    for (let i = 0; i + 4 <= bytes.length; i++) {
+      const sig = view.getUint32(i, true);
+      if (sig === 0x04034b50) view.setUint32(i + 22, 16, true); // local header: uncompressed size
+      if (sig === 0x02014b50) view.setUint32(i + 24, 16, true); // central directory: uncompressed size
+      if (sig === 0x04034b50 || sig === 0x02014b50) patched++;
+    }
+    expect(patched).toBe(2);
+    // fflate inflates into a buffer of the claimed size and never grows it: the rest is dropped
+    // (the truncated text then fails as JSON, with the entry's name).
+    const read = readZip('liar.zip', bytes);
+    const text = read.entries.map((e) => e.text).join('');
+    expect(text.length).toBeLessThanOrEqual(16);
+    expect(read.entries.map((e) => e.name)).toEqual(['liar.zip/liar.json']);
+  });
+
   it('detects hidden paths like the official zip reader', () => {
     expect(isHiddenPath('.hidden/a.json')).toBe(true);
     expect(isHiddenPath('a/__pycache__/b.json')).toBe(true);
