@@ -27,7 +27,7 @@
 //! budget reproduces a run. "Exhaustive" is relative to the candidate generators: a
 //! completion that needs a point none of them proposes is not found.
 //!
-//! Dependencies on solver internals: `candidates::{local::for_repair, hole, tidy}`,
+//! Dependencies on solver internals: `candidates::{local, hole, tidy}`, `strategy::REPAIR_CANDIDATES`,
 //! `screen::{obtuse_disks, tri_disk, Disk}`, `warm_start` and the public session API.
 
 use std::collections::HashMap;
@@ -37,9 +37,10 @@ use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 
 use crate::candidates::hole::{components, hole_candidates};
-use crate::candidates::local::for_repair as local_candidates;
+use crate::candidates::local;
 use crate::candidates::tidy;
 use crate::screen::{Disk, obtuse_disks, tri_disk};
+use crate::strategy::REPAIR_CANDIDATES;
 use crate::warm_start::{cdt_from_solution, solution_from_cdt};
 use crate::{Session, SolverError, SolverOptions};
 
@@ -245,7 +246,7 @@ impl Search {
         let parts = components(cdt, &all);
         let mut best: Option<Vec<Point>> = None;
         for &(_, t) in obtuse.iter().take(TARGET_CHOICES) {
-            let mut c = local_candidates(cdt, t, &need);
+            let mut c = local::candidates(cdt, t, &need, 0, false, &REPAIR_CANDIDATES);
             if let Some(part) = parts.iter().find(|p| p.contains(&t)) {
                 let hole = grow(cdt, part);
                 if hole.len() <= MAX_HOLE {

@@ -1,6 +1,11 @@
-//! Owns the construction's tunable weights: one [`Strategy`] per construction attempt. Each
+//! Owns the search's tunable defaults: one [`Strategy`] per construction attempt (each
 //! restart or reset of Phase A moves to the next attempt, and the attempt number picks the
-//! weights below (the constants are the only place each default is written).
+//! weights below), and the candidate generators' effort in each phase. These constants are
+//! the only place each default is written.
+
+use crate::candidates::center::CentreEffort;
+use crate::candidates::local::{LocalEffort, Polygons};
+use crate::candidates::segment::SegmentEffort;
 
 /// Obtuse triangles targeted per construction step.
 pub(crate) const MAX_TARGETS: usize = 8;
@@ -13,6 +18,62 @@ pub(crate) const SLIVER_WEIGHT: f64 = 0.7;
 
 /// Cost per bit of a candidate's coordinates (a tie-breaker that keeps numbers small).
 pub(crate) const BIT_WEIGHT: f64 = 0.004;
+
+/// Phase A (construction): every kind of local candidate, including the exact circumcentre
+/// and the grid point, over polygons grown from the triangle's cycle and the one-ring chains of
+/// a constrained long edge; fan centres are snapped once near each of the best four
+/// arrangement vertices, and the best two are also built exactly. Nothing is screened by
+/// disks (the construction prices every candidate by trial).
+pub(crate) const CONSTRUCTION_CANDIDATES: LocalEffort = LocalEffort {
+    own_disk: false,
+    ring_chains: true,
+    polygons: Polygons::Grown,
+    centres: CentreEffort {
+        keep: 4,
+        promising_only: false,
+        snap_divs: &[1000.0],
+        snap_on_vertex: false,
+        exact_ranks: 2,
+        exact_after_snap: true,
+        cap_bits: false,
+    },
+    segment: SegmentEffort { screen_feet: false },
+    exact_circumcentre: true,
+    grid: true,
+};
+
+/// Phase B (repairs after a removal): cheaper candidates, each dropped in floating point
+/// unless it lies in the triangle's own circumdisk and every disk the caller needs; fan
+/// centres of the quad and the hex of neighbours, from the six best arrangement vertices with
+/// at most one violation, snapped coarse to fine and built exactly only where no snap keeps
+/// the count.
+pub(crate) const REPAIR_CANDIDATES: LocalEffort = LocalEffort {
+    own_disk: true,
+    ring_chains: false,
+    polygons: Polygons::NeighbourSets,
+    centres: CentreEffort {
+        keep: 6,
+        promising_only: true,
+        snap_divs: &[50.0, 1000.0, 50000.0],
+        snap_on_vertex: true,
+        exact_ranks: usize::MAX,
+        exact_after_snap: false,
+        cap_bits: true,
+    },
+    segment: SegmentEffort { screen_feet: true },
+    exact_circumcentre: false,
+    grid: false,
+};
+
+/// Hole re-solves (Phase B): fan centres of a whole hole part, as in repairs but from the 24
+/// best arrangement vertices (a hole has many more).
+pub(crate) const HOLE_CENTRES: CentreEffort = CentreEffort {
+    keep: 24,
+    ..REPAIR_CANDIDATES.centres
+};
+
+/// Hole re-solves: points on the hole's constrained edges, screened as in repairs.
+pub(crate) const HOLE_SEGMENTS: SegmentEffort = REPAIR_CANDIDATES.segment;
 
 /// The weights of one construction attempt. Attempts cycle through three needle charges and
 /// target counts (attempt mod 3) and, more slowly, three bit weights ((attempt / 2) mod 3),

@@ -1,8 +1,8 @@
 //! Owns fan centres: the exact polygon-centre conditions of a Steiner point over a CCW
 //! polygon, the rational vertices of their arrangement ([`Recipe`]s
-//! built in homogeneous integers), and two candidate generators over them, one per phase
-//! ([`polygon_center_candidates`] for construction, [`center_candidates`] for repairs, with
-//! disk screens and a different choice of which arrangement vertices to build).
+//! built in homogeneous integers), and the one candidate generator over them,
+//! [`center_candidates`], whose [`CentreEffort`] says which arrangement vertices each phase
+//! builds.
 
 use nonobtuse_exact::{AngleClass, BigInt, Orientation, Point, angle_at, orient};
 use num_traits::Zero;
@@ -100,8 +100,8 @@ pub(crate) fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
 
 /// The float positions of the rational vertices of a polygon's fan-centre arrangement (slab
 /// sides pairwise, slab side with a diametral circle through its vertex, vertex feet on the
-/// line of its neighbours), each with the recipe that builds it exactly. Shared by
-/// [`polygon_center_candidates`] and the improver's hole filling, which snap differently.
+/// line of its neighbours), each with the recipe that builds it exactly (for
+/// [`center_candidates`]).
 pub(crate) fn center_recipes(pf: &[(f64, f64)]) -> Vec<(Recipe, (f64, f64))> {
     let m = pf.len();
     // slab side s: through vertex sv(s), normal = direction of its edge.
@@ -162,102 +162,50 @@ pub(crate) fn center_recipes(pf: &[(f64, f64)]) -> Vec<(Recipe, (f64, f64))> {
     recipes
 }
 
-/// Candidates for a fan centre of the CCW polygon `poly`: vertices of
-/// the arrangement of slab sides and diametral circles that have rational coordinates
-/// (pairwise intersections of slab sides, second intersections of a slab side through a
-/// vertex with a diametral circle through that vertex, feet of each vertex on the line of its
-/// neighbours), screened in floating point; the best `keep` are built exactly, each with its
-/// exact number of fan violations, together with a simple rational snapped into the middle of
-/// the best group. Sorted by (violations, bit size).
-pub fn polygon_center_candidates(poly: &[Point], keep: usize) -> Vec<(usize, Point)> {
-    let m = poly.len();
-    if m < 3 {
-        return Vec::new();
-    }
-    let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
-    let scale = poly_scale(poly);
-    let recipes = center_recipes(&pf);
-    let tol = 1e-9;
-    let mut scored: Vec<(usize, usize)> = recipes
-        .iter()
-        .enumerate()
-        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite())
-        .map(|(k, (_, x))| (violations_f64(*x, &pf, tol), k))
-        .collect();
-    scored.sort();
-    let Some(&(best, _)) = scored.first() else {
-        return Vec::new();
-    };
-    let mut out: Vec<(usize, Point)> = Vec::new();
-    // A simple point inside the best group's cell.
-    let group: Vec<(f64, f64)> = scored
-        .iter()
-        .filter(|s| s.0 == best)
-        .map(|s| recipes[s.1].1)
-        .collect();
-    if group.len() >= 2 {
-        let k = group.len() as f64;
-        let cx = group.iter().map(|p| p.0).sum::<f64>() / k;
-        let cy = group.iter().map(|p| p.1).sum::<f64>() / k;
-        for div in [20.0, 500.0] {
-            if let Some(x) = snap_if(cx, cy, scale / div, &pf, best) {
-                let v = fan_violations(&x, poly);
-                if v <= best {
-                    out.push((v, x));
-                    break;
-                }
-            }
-        }
-    }
-    for (rank, &(fv, k)) in scored.iter().take(keep).enumerate() {
-        // A simple point next to the arrangement vertex (cheap, usually inside its cell).
-        let (fx, fy) = recipes[k].1;
-        if let Some(s) = snap_if(fx, fy, scale / 1000.0, &pf, fv)
-            && !poly.contains(&s)
-        {
-            let v = fan_violations(&s, poly);
-            if v <= fv {
-                out.push((v, s));
-                if rank >= 2 {
-                    continue;
-                }
-            }
-        }
-        if rank >= 2 {
-            continue;
-        }
-        // The exact vertex (right angles where the cell degenerates), for the best two.
-        let x = build_recipe(poly, recipes[k].0);
-        let Some(x) = x else {
-            continue;
-        };
-        if poly.contains(&x) {
-            continue;
-        }
-        out.push((fan_violations(&x, poly), x));
-    }
-    out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
-    out.dedup_by(|a, b| a.1 == b.1);
-    out
+/// How much work [`center_candidates`] spends on a polygon (the values per phase are written
+/// once in [`crate::strategy`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CentreEffort {
+    /// Arrangement vertices (best first by float violation count) turned into exact points.
+    pub keep: usize,
+    /// Only vertices no worse than the best group and with at most one violation (when the
+    /// best has at most one) are turned into points: the rest break off the loop.
+    pub promising_only: bool,
+    /// Snap radii near each vertex, as divisors of the polygon's shortest edge, tried in
+    /// order until a snap keeps the vertex's violation count.
+    pub snap_divs: &'static [f64],
+    /// Whether a snap may land on a polygon vertex (such a point fails the fan conditions,
+    /// but it still ends the search for a snap).
+    pub snap_on_vertex: bool,
+    /// The exact vertex is built for the first `exact_ranks` vertices only.
+    pub exact_ranks: usize,
+    /// Whether the exact vertex is built even when a snap kept the violation count
+    /// (right angles where the cell degenerates; a snap is simpler).
+    pub exact_after_snap: bool,
+    /// Drop points over [`MAX_CANDIDATE_BITS`] here (else the caller's `tidy` does).
+    pub cap_bits: bool,
 }
 
-/// Fan-centre candidates for the CCW polygon `poly`, like
-/// [`polygon_center_candidates`] but with cheap snapping: the rational vertices of the
-/// arrangement of slab sides and diametral circles, screened in floating point; the best
-/// `keep` are built exactly, each with its exact violation count, plus simple points snapped
-/// near them and into the middle of the best group. Sorted by (violations, bit size).
-///
-/// Arrangement vertices outside a disk of `need` are dropped before anything is built.
-pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> Vec<(usize, Point)> {
+/// Fan-centre candidates for the CCW polygon `poly`: the rational vertices of the arrangement
+/// of slab sides and diametral circles (pairwise intersections of slab sides, second
+/// intersections of a slab side through a vertex with a diametral circle through that
+/// vertex, feet of each vertex on the line of its neighbours), screened in floating point
+/// (those outside a disk of `need` are dropped before anything is built); the best
+/// `effort.keep` become simple points snapped close by and/or the exact vertex, each with its
+/// exact number of fan violations, together with a simple rational snapped into the middle
+/// of the best group. Sorted by (violations, bit size), no duplicates.
+pub(crate) fn center_candidates(
+    poly: &[Point],
+    need: &[Disk],
+    effort: &CentreEffort,
+) -> Vec<(usize, Point)> {
     let m = poly.len();
     let mut out: Vec<(usize, Point)> = Vec::new();
     if m < 3 {
         return out;
     }
     let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
-    let scale = (0..m)
-        .map(|i| Point::distance2_f64(&poly[i], &poly[(i + 1) % m]).sqrt())
-        .fold(f64::INFINITY, f64::min);
+    let scale = poly_scale(poly);
     let recipes = center_recipes(&pf);
     let mut scored: Vec<(usize, usize)> = recipes
         .iter()
@@ -265,10 +213,12 @@ pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> V
         .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite() && in_all_f(*x, need))
         .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k))
         .collect();
+    // The recipe indices are distinct, so the order is total.
     scored.sort_unstable();
     let Some(&(best, _)) = scored.first() else {
         return out;
     };
+    // A simple point inside the best group's cell.
     let group: Vec<(f64, f64)> = scored
         .iter()
         .take_while(|s| s.0 == best)
@@ -288,20 +238,19 @@ pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> V
             }
         }
     }
-    // Only promising recipes (no worse than the best group, at most one violation) are
-    // turned into exact points: first as a simple point snapped close by (cheap, and simpler
-    // output), and only when no snap keeps the violation count, built exactly (needed where
-    // the feasible cell is a single point, e.g. an exact right angle).
+    let fits = |x: &Point| !effort.cap_bits || x.bit_size() <= MAX_CANDIDATE_BITS;
     let limit = best.max(1);
-    for &(fv, k) in scored.iter().take(keep) {
-        if fv > limit {
+    for (rank, &(fv, k)) in scored.iter().take(effort.keep).enumerate() {
+        if effort.promising_only && fv > limit {
             break;
         }
+        // A simple point next to the arrangement vertex (cheap, usually inside its cell).
         let (fx, fy) = recipes[k].1;
         let mut snapped = false;
-        for div in [50.0, 1000.0, 50000.0] {
+        for &div in effort.snap_divs {
             if let Some(s) = snap_if(fx, fy, scale / div, &pf, fv)
-                && s.bit_size() <= MAX_CANDIDATE_BITS
+                && fits(&s)
+                && (effort.snap_on_vertex || !poly.contains(&s))
             {
                 let v = fan_violations(&s, poly);
                 if v <= fv {
@@ -311,17 +260,18 @@ pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> V
                 }
             }
         }
-        if snapped {
+        if rank >= effort.exact_ranks || (snapped && !effort.exact_after_snap) {
             continue;
         }
+        // The exact vertex (needed where the feasible cell is a single point, e.g. an exact
+        // right angle).
         let Some(x) = build_recipe(poly, recipes[k].0) else {
             continue;
         };
-        if x.bit_size() > MAX_CANDIDATE_BITS || poly.contains(&x) {
+        if !fits(&x) || poly.contains(&x) {
             continue;
         }
-        let v = fan_violations(&x, poly);
-        out.push((v, x));
+        out.push((fan_violations(&x, poly), x));
     }
     out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.bit_size().cmp(&b.1.bit_size())));
     out.dedup_by(|a, b| a.1 == b.1);
@@ -331,6 +281,7 @@ pub(crate) fn center_candidates(poly: &[Point], keep: usize, need: &[Disk]) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::strategy::{CONSTRUCTION_CANDIDATES, REPAIR_CANDIDATES};
     use nonobtuse_exact::BigRational;
 
     fn p(x: i64, y: i64) -> Point {
@@ -399,7 +350,7 @@ mod tests {
         assert_eq!(fan_violations(&p(1, 1), &sq), 0);
         // A point near a corner makes obtuse angles.
         assert!(fan_violations(&Point::new(rq(1, 10), rq(1, 10)), &sq) > 0);
-        let cands = polygon_center_candidates(&sq, 4);
+        let cands = center_candidates(&sq, &[], &CONSTRUCTION_CANDIDATES.centres);
         assert_eq!(cands[0].0, 0);
         assert_eq!(fan_violations(&cands[0].1, &sq), 0);
     }
@@ -415,7 +366,14 @@ mod tests {
             quad[3].clone(),
             quad[0].clone(),
         ];
-        let cands = polygon_center_candidates(&ccw, 8);
+        let cands = center_candidates(
+            &ccw,
+            &[],
+            &CentreEffort {
+                keep: 8,
+                ..CONSTRUCTION_CANDIDATES.centres
+            },
+        );
         assert!(!cands.is_empty());
         for (v, x) in &cands {
             assert_eq!(*v, fan_violations(x, &ccw));
@@ -430,7 +388,7 @@ mod tests {
             Point::from_i64(2, 2),
             Point::from_i64(0, 2),
         ];
-        let c = center_candidates(&sq, 6, &[]);
+        let c = center_candidates(&sq, &[], &REPAIR_CANDIDATES.centres);
         assert_eq!(c[0], (0, Point::from_i64(1, 1)));
         for (v, x) in &c {
             assert_eq!(*v, fan_violations(x, &sq));

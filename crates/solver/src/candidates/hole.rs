@@ -6,8 +6,9 @@ use nonobtuse_cdt::{Cdt, TriId, VertexId};
 use nonobtuse_exact::Point;
 
 use super::center::center_candidates;
-use super::segment::seg_candidates;
+use super::segment::segment_candidates;
 use crate::screen::Disk;
+use crate::strategy::{HOLE_CENTRES, HOLE_SEGMENTS};
 
 /// Splits a set of triangles into parts connected across unconstrained edges.
 pub(crate) fn components(cdt: &Cdt, tris: &[TriId]) -> Vec<Vec<TriId>> {
@@ -102,7 +103,7 @@ pub(crate) fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<P
             continue;
         }
         let poly: Vec<Point> = cyc.iter().map(|&v| cdt.point(v).clone()).collect();
-        let cands = center_candidates(&poly, 24, need);
+        let cands = center_candidates(&poly, need, &HOLE_CENTRES);
         let best = cands.first().map(|c| c.0).unwrap_or(0);
         for (v, x) in cands {
             if v == 0 || (v == best && v <= 1) {
@@ -144,7 +145,13 @@ pub(crate) fn hole_candidates(cdt: &Cdt, hole: &[TriId], need: &[Disk]) -> Vec<P
         if chain.is_empty() {
             continue;
         }
-        out.extend(seg_candidates(cdt.point(a), cdt.point(b), &chain, need));
+        out.extend(segment_candidates(
+            cdt.point(a),
+            cdt.point(b),
+            &chain,
+            need,
+            &HOLE_SEGMENTS,
+        ));
     }
     out
 }

@@ -1,9 +1,8 @@
 //! Owns points on a constrained segment: parameters t of x(t) = a + t (b − a) at which a
 //! fan over a chain of polygon edges is non-obtuse (each edge's slab and the outside of its
 //! diametral disk are intervals in t), turned into simple rationals, plus the exact feet of
-//! the chain vertices (where an interval degenerates to a right angle). One generator per
-//! phase: [`segment_candidates`] (construction) and [`seg_candidates`] (repair, screened
-//! against the disks a useful point must lie in).
+//! the chain vertices (where an interval degenerates to a right angle). One generator,
+//! [`segment_candidates`], serves both phases; a [`SegmentEffort`] says how much it screens.
 
 use nonobtuse_exact::{BigRational, Point};
 use num_traits::{One, Signed};
@@ -12,115 +11,29 @@ use crate::geom::foot_inside;
 use crate::screen::{Disk, dot, fan_edge_ok_f, in_all_f, segment_meets_all, sub};
 use crate::snap::simplest_f64;
 
-/// Points strictly inside the segment ab at which a fan over each chain would be non-obtuse,
-/// as far as floats can tell: for every chain (a list of polygon edges (p, q) seen from the
-/// segment, oriented so the segment is on their left), x(t) = a + t (b - a) must lie in each
-/// edge's slab and outside its diametral disk. Returns simple rationals inside the feasible
-/// t-intervals plus the exact feet of the chain vertices on ab (which bound such intervals).
-pub fn segment_candidates(a: &Point, b: &Point, edges: &[(Point, Point)]) -> Vec<Point> {
-    let af = a.to_f64();
-    let bf = b.to_f64();
-    let d = sub(bf, af);
-    let d2 = dot(d, d);
-    let mut out: Vec<Point> = Vec::new();
-    if d2 <= 0.0 {
-        return out;
-    }
-    // Feasible set as a sorted list of disjoint intervals within (0, 1).
-    let mut feas: Vec<(f64, f64)> = vec![(0.0, 1.0)];
-    let clip = |feas: &mut Vec<(f64, f64)>, lo: f64, hi: f64| {
-        // keep only [lo, hi]
-        let mut next = Vec::new();
-        for &(l, h) in feas.iter() {
-            let (l2, h2) = (l.max(lo), h.min(hi));
-            if l2 <= h2 {
-                next.push((l2, h2));
-            }
-        }
-        *feas = next;
-    };
-    let cut = |feas: &mut Vec<(f64, f64)>, lo: f64, hi: f64| {
-        // remove the open interval (lo, hi)
-        let mut next = Vec::new();
-        for &(l, h) in feas.iter() {
-            if h <= lo || l >= hi {
-                next.push((l, h));
-                continue;
-            }
-            if l <= lo {
-                next.push((l, lo));
-            }
-            if h >= hi {
-                next.push((hi, h));
-            }
-        }
-        *feas = next;
-    };
-    for (p, q) in edges {
-        let pf = p.to_f64();
-        let qf = q.to_f64();
-        let e = sub(qf, pf);
-        // (x - p)·e >= 0 and (x - q)·(-e) >= 0, with x = a + t d: linear in t.
-        for (base, dir) in [(pf, e), (qf, (-e.0, -e.1))] {
-            let c0 = dot(sub(af, base), dir);
-            let c1 = dot(d, dir);
-            if c1.abs() < 1e-300 {
-                if c0 < 0.0 {
-                    feas.clear();
-                }
-            } else if c1 > 0.0 {
-                clip(&mut feas, -c0 / c1, f64::INFINITY);
-            } else {
-                clip(&mut feas, f64::NEG_INFINITY, -c0 / c1);
-            }
-        }
-        // (p - x)·(q - x) >= 0: u·v - t d·(u+v) + t² |d|² >= 0, u = p - a, v = q - a.
-        let u = sub(pf, af);
-        let v = sub(qf, af);
-        let bq = -dot(d, (u.0 + v.0, u.1 + v.1));
-        let cq = dot(u, v);
-        let disc = bq * bq - 4.0 * d2 * cq;
-        if disc > 0.0 {
-            let s = disc.sqrt();
-            cut(&mut feas, (-bq - s) / (2.0 * d2), (-bq + s) / (2.0 * d2));
-        }
-    }
-    for (lo, hi) in feas {
-        let w = hi - lo;
-        if w > 1e-9 {
-            let m = w * 0.05;
-            if let Some((p, q)) = simplest_f64(lo + m, hi - m)
-                && let t = BigRational::new(p.into(), q.into())
-                && t.is_positive()
-                && t < BigRational::from_integer(1.into())
-            {
-                out.push(Point::lerp(a, b, &t));
-            }
-        }
-    }
-    for (p, q) in edges {
-        for v in [p, q] {
-            if let Some(f) = foot_inside(v, a, b) {
-                out.push(f);
-            }
-        }
-    }
-    out.sort();
-    out.dedup();
-    out
+/// How much a [`segment_candidates`] call screens (the values per phase are written once in
+/// [`crate::strategy`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SegmentEffort {
+    /// Build a chain vertex's exact foot on ab only when its float position lies strictly
+    /// inside the segment, in every disk of `need` and violates at most one fan condition
+    /// (repairs, where failed proposals are the cost); otherwise every foot strictly inside
+    /// ab is built (construction).
+    pub screen_feet: bool,
 }
 
-/// Points strictly inside the segment ab for a fan over `chain` (polygon edges seen from the
-/// segment, with the segment on their left), like [`segment_candidates`] but with the
-/// float work first: the feasible parameter intervals (slab sides and diametral disks of
-/// the chain edges, and every disk of `need`) give one simple rational each, and the exact
-/// foot of a chain vertex on ab is only built when its float position violates at most one
-/// fan condition and lies in every disk of `need`.
-pub(crate) fn seg_candidates(
+/// Points strictly inside the segment ab at which a fan over `chain` would be non-obtuse, as
+/// far as floats can tell: `chain` lists polygon edges (p, q) seen from the segment, oriented
+/// so the segment is on their left, and x(t) = a + t (b − a) must lie in each edge's slab and
+/// outside its diametral disk, and in every disk of `need` (empty: no disk). Each feasible
+/// t-interval gives one simple rational; the exact feet of the chain vertices on ab (which
+/// bound such intervals: right angles) are added as `effort` says. Sorted, no duplicates.
+pub(crate) fn segment_candidates(
     a: &Point,
     b: &Point,
     chain: &[(Point, Point)],
     need: &[Disk],
+    effort: &SegmentEffort,
 ) -> Vec<Point> {
     let (af, bf) = (a.to_f64(), b.to_f64());
     let d = sub(bf, af);
@@ -209,36 +122,46 @@ pub(crate) fn seg_candidates(
         }
     }
     // Exact feet (right angles where an interval degenerates to a point).
-    let pts: Vec<(f64, f64)> = cf
-        .iter()
-        .map(|e| e.0)
-        .chain(cf.iter().map(|e| e.1))
-        .collect();
-    let chain_pts: Vec<&Point> = chain
-        .iter()
-        .map(|e| &e.0)
-        .chain(chain.iter().map(|e| &e.1))
-        .collect();
-    let mut done: Vec<usize> = Vec::new();
-    for (i, &vf) in pts.iter().enumerate() {
-        let t = dot(sub(vf, af), d) / d2;
-        if !(t > 0.0 && t < 1.0) {
-            continue;
+    if !effort.screen_feet {
+        for (p, q) in chain {
+            for v in [p, q] {
+                if let Some(f) = foot_inside(v, a, b) {
+                    out.push(f);
+                }
+            }
         }
-        let x = (af.0 + t * d.0, af.1 + t * d.1);
-        if !in_all_f(x, need) {
-            continue;
-        }
-        let bad = cf
+    } else {
+        let pts: Vec<(f64, f64)> = cf
             .iter()
-            .filter(|&&(p, q)| !fan_edge_ok_f(x, p, q, 1e-9))
-            .count();
-        if bad > 1 || done.iter().any(|&j| chain_pts[j] == chain_pts[i]) {
-            continue;
-        }
-        done.push(i);
-        if let Some(f) = foot_inside(chain_pts[i], a, b) {
-            out.push(f);
+            .map(|e| e.0)
+            .chain(cf.iter().map(|e| e.1))
+            .collect();
+        let chain_pts: Vec<&Point> = chain
+            .iter()
+            .map(|e| &e.0)
+            .chain(chain.iter().map(|e| &e.1))
+            .collect();
+        let mut done: Vec<usize> = Vec::new();
+        for (i, &vf) in pts.iter().enumerate() {
+            let t = dot(sub(vf, af), d) / d2;
+            if !(t > 0.0 && t < 1.0) {
+                continue;
+            }
+            let x = (af.0 + t * d.0, af.1 + t * d.1);
+            if !in_all_f(x, need) {
+                continue;
+            }
+            let bad = cf
+                .iter()
+                .filter(|&&(p, q)| !fan_edge_ok_f(x, p, q, 1e-9))
+                .count();
+            if bad > 1 || done.iter().any(|&j| chain_pts[j] == chain_pts[i]) {
+                continue;
+            }
+            done.push(i);
+            if let Some(f) = foot_inside(chain_pts[i], a, b) {
+                out.push(f);
+            }
         }
     }
     out.sort();
@@ -249,7 +172,10 @@ pub(crate) fn seg_candidates(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::strategy::{CONSTRUCTION_CANDIDATES, REPAIR_CANDIDATES};
     use nonobtuse_exact::{SegmentPosition, on_segment};
+
+    const REPAIR: SegmentEffort = REPAIR_CANDIDATES.segment;
     use num_traits::Zero;
 
     fn p(x: i64, y: i64) -> Point {
@@ -263,7 +189,7 @@ mod tests {
         let a = p(0, 0);
         let b = p(10, 0);
         let edges = vec![(p(10, 0), p(5, 5)), (p(5, 5), p(0, 0))];
-        let c = segment_candidates(&a, &b, &edges);
+        let c = segment_candidates(&a, &b, &edges, &[], &CONSTRUCTION_CANDIDATES.segment);
         // The foot of (5,5) is (5,0): a fan from it over the chain is two right isosceles
         // triangles.
         assert!(c.contains(&p(5, 0)));
@@ -282,7 +208,7 @@ mod tests {
             (Point::from_i64(10, 0), Point::from_i64(5, 5)),
             (Point::from_i64(5, 5), Point::from_i64(0, 0)),
         ];
-        let c = seg_candidates(&a, &b, &chain, &[]);
+        let c = segment_candidates(&a, &b, &chain, &[], &REPAIR);
         // The foot of the apex gives two right isosceles triangles.
         assert!(c.contains(&Point::from_i64(5, 0)));
         for x in &c {
@@ -290,11 +216,11 @@ mod tests {
         }
         // A needed disk around (2, 0) of radius 1 excludes the foot at (5, 0).
         let need = [((2.0, 0.0), 1.0)];
-        for x in seg_candidates(&a, &b, &chain, &need) {
+        for x in segment_candidates(&a, &b, &chain, &need, &REPAIR) {
             let (fx, fy) = x.to_f64();
             assert!((fx - 2.0).powi(2) + fy * fy <= 1.0 + 1e-6, "{x}");
         }
         // A needed disk away from the segment leaves nothing.
-        assert!(seg_candidates(&a, &b, &chain, &[((5.0, 20.0), 1.0)]).is_empty());
+        assert!(segment_candidates(&a, &b, &chain, &[((5.0, 20.0), 1.0)], &REPAIR).is_empty());
     }
 }

@@ -9,6 +9,7 @@ use nonobtuse_exact::Point;
 use super::Engine;
 use crate::Phase;
 use crate::cost::{cost_from, non_superseded_count, trial_cost};
+use crate::rng::Seeded;
 use crate::snap::inner_point;
 
 /// Lookahead is on once at most this many obtuse triangles are left (or a quarter of the

@@ -23,8 +23,8 @@ use crate::cost::{cost_of, superseded};
 use crate::geom::MAX_CANDIDATE_BITS;
 use crate::moves::{Improver, MoveOutcome};
 use crate::ortho::is_axis_parallel;
-use crate::rng;
-use crate::strategy::Strategy;
+use crate::rng::Seeded;
+use crate::strategy::{CONSTRUCTION_CANDIDATES, Strategy};
 use crate::warm_start::solution_from_cdt;
 use crate::{Phase, Snapshot};
 
@@ -188,14 +188,6 @@ impl Engine {
         self.best.as_ref().map(|b| b.solution.clone())
     }
 
-    fn rand_below(&mut self, n: usize) -> usize {
-        rng::below(&mut self.rng, n)
-    }
-
-    fn shuffle<T>(&mut self, v: &mut [T]) {
-        rng::shuffle(&mut self.rng, v)
-    }
-
     fn max_id(&self) -> usize {
         let n = self.cdt.num_input();
         let s = self
@@ -284,13 +276,20 @@ impl Engine {
     }
 
     /// The constructor's candidates for obtuse triangle `t` (see
-    /// [`local::for_construction`]).
+    /// [`local::candidates`] at the construction's effort).
     fn candidates(&self, t: TriId) -> Vec<Point> {
         let threat = self
             .cdt
             .obtuse_corner(t)
             .map_or(0, |k| self.threat_of(self.cdt.triangle(t)[k as usize]));
-        local::for_construction(&self.cdt, t, threat, self.axis)
+        local::candidates(
+            &self.cdt,
+            t,
+            &[],
+            threat,
+            self.axis,
+            &CONSTRUCTION_CANDIDATES,
+        )
     }
 
     fn construct_step(&mut self) {
@@ -496,5 +495,13 @@ impl Engine {
             num_input: n as u32,
             changed: self.changed.clone(),
         }
+    }
+}
+
+impl Seeded for Engine {
+    type Rng = Pcg64;
+
+    fn rng(&mut self) -> &mut Pcg64 {
+        &mut self.rng
     }
 }

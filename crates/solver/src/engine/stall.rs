@@ -8,6 +8,7 @@ use nonobtuse_exact::Point;
 use super::Engine;
 use crate::Phase;
 use crate::geom::foot_inside;
+use crate::rng::Seeded;
 use crate::snap::snap;
 
 /// Steiner points removed by one kick.

@@ -6,6 +6,7 @@ use nonobtuse_exact::Point;
 
 use super::{Improver, MAX_CLUSTER, MAX_HOLE_TRIALS, PLATEAU_P, insert_hint, touched_since};
 use crate::candidates::{hole::hole_candidates, tidy};
+use crate::rng::Seeded;
 use crate::screen::obtuse_disks;
 
 impl Improver {

@@ -44,7 +44,7 @@ use rand_core::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use crate::polish::polish;
-use crate::rng;
+use crate::rng::Seeded;
 
 /// Largest cluster removed by one destroy-and-repair move.
 const MAX_CLUSTER: usize = 10;
@@ -220,6 +220,14 @@ pub struct Improver {
     touched: Vec<VertexId>,
 }
 
+impl Seeded for Improver {
+    type Rng = Pcg64Mcg;
+
+    fn rng(&mut self) -> &mut Pcg64Mcg {
+        &mut self.rng
+    }
+}
+
 impl Improver {
     /// A new improver with its own seeded random number generator.
     pub fn new(seed: u64) -> Improver {
@@ -254,18 +262,6 @@ impl Improver {
     /// The current cluster weight `w`.
     pub fn weight(&self) -> f64 {
         self.weight
-    }
-
-    fn rand_below(&mut self, n: usize) -> usize {
-        rng::below(&mut self.rng, n)
-    }
-
-    fn rand_unit(&mut self) -> f64 {
-        rng::unit(&mut self.rng)
-    }
-
-    fn shuffle<T>(&mut self, v: &mut [T]) {
-        rng::shuffle(&mut self.rng, v)
     }
 
     /// One unit of work: one move on `cdt`. Precondition and postcondition:

@@ -11,7 +11,9 @@ use super::{
 };
 use crate::candidates::{hole::hole_candidates, local, tidy};
 use crate::cost::{non_superseded_count, superseded, trial_cost};
+use crate::rng::Seeded;
 use crate::screen::{Disk, disks_meet, in_all_disks, obtuse_disks, two_cover};
+use crate::strategy::REPAIR_CANDIDATES;
 
 impl Improver {
     /// Removes the points `vs` and re-solves with at most `budget` insertions; keeps the
@@ -73,7 +75,14 @@ impl Improver {
             } else {
                 let mut c = Vec::new();
                 for t in cdt.obtuse_triangles().into_iter().take(HOLE_LOCAL_TARGETS) {
-                    c.extend(local::for_repair(cdt, t, need));
+                    c.extend(local::candidates(
+                        cdt,
+                        t,
+                        need,
+                        0,
+                        false,
+                        &REPAIR_CANDIDATES,
+                    ));
                 }
                 tidy(c)
             };
@@ -182,7 +191,7 @@ impl Improver {
             if cands.len() >= MAX_REPAIR_TRIALS {
                 break;
             }
-            for p in local::for_repair(cdt, t, &[]) {
+            for p in local::candidates(cdt, t, &[], 0, false, &REPAIR_CANDIDATES) {
                 cands.push((p, t));
             }
         }
