@@ -1,4 +1,7 @@
-//! Float bounding boxes to find candidate pairs quickly; exact predicates decide afterwards.
+//! Owns the geometry the instance reader and the verifier share: float bounding boxes to find
+//! candidate pairs quickly (exact predicates decide afterwards), a point-in-polygon locator,
+//! and exact sums of cross products that keep integer terms apart ([`cross`], [`ExactSum`]).
+//! A polygon's area is `nonobtuse_exact::polygon_area2`'s.
 //!
 //! Boxes are widened so that they always contain the exact geometry, even though the float
 //! approximations of rational coordinates are rounded: a pair that is *not* reported provably
@@ -380,16 +383,6 @@ impl ExactSum {
     }
 }
 
-/// Twice the signed area of a polygon (positive when counter-clockwise), exactly; same value
-/// as `nonobtuse_exact::polygon_area2`, faster for integer and rational vertices.
-pub fn polygon_area2(poly: &[Point]) -> BigRational {
-    let mut sum = ExactSum::default();
-    for i in 0..poly.len() {
-        sum.add(cross(&poly[i], &poly[(i + 1) % poly.len()]));
-    }
-    sum.total()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -435,30 +428,6 @@ mod tests {
             }
         }
         assert_eq!(overlapping_pairs_between(left, right), expected);
-    }
-
-    #[test]
-    fn fast_area_matches_exact() {
-        let vals = [
-            "0",
-            "7",
-            "-3",
-            "7/3",
-            "-5/2",
-            "123456789012345678901234567890",
-            "1/3",
-        ];
-        let q = |s: &str| nonobtuse_exact::parse_rational(s).unwrap();
-        let mut poly = Vec::new();
-        for (i, x) in vals.iter().enumerate() {
-            poly.push(Point::new(q(x), q(vals[(i * 3 + 1) % vals.len()])));
-        }
-        for k in 3..=poly.len() {
-            assert_eq!(
-                polygon_area2(&poly[..k]),
-                nonobtuse_exact::polygon_area2(&poly[..k])
-            );
-        }
     }
 
     #[test]

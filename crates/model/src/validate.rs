@@ -112,7 +112,7 @@ pub fn validate_instance(inst: &Instance) -> Result<(), Vec<InstanceError>> {
     let boundary_simple = boundary_ok && !has_duplicates && errors.len() == simple_before;
     if boundary_simple {
         let poly: Vec<Point> = inst.boundary.iter().map(|&i| pts[i].clone()).collect();
-        let area2 = crate::geom::polygon_area2(&poly);
+        let area2 = nonobtuse_exact::polygon_area2(&poly);
         if !area2.is_positive() {
             errors.push(InstanceError::BoundaryNotCcw { area2 });
         }

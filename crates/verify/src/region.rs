@@ -2,10 +2,11 @@
 //! nothing lies outside, and that the triangles' areas add up to the region's area exactly.
 
 use nonobtuse_exact::{
-    AngleClass, BigRational, Orientation, Point, PolygonPosition, angle_at, format_rational, orient,
+    AngleClass, BigRational, Orientation, Point, PolygonPosition, angle_at, format_rational,
+    orient, polygon_area2,
 };
 use nonobtuse_model::Instance;
-use nonobtuse_model::geom::{ExactSum, PolygonLocator, cross, polygon_area2};
+use nonobtuse_model::geom::{ExactSum, PolygonLocator, cross};
 use num_traits::{Signed, ToPrimitive, Zero};
 
 use crate::faces::{Faces, head, tail};

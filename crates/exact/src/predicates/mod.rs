@@ -9,7 +9,7 @@
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{Signed, Zero};
+use num_traits::{One, Signed, Zero};
 
 use crate::point::Point;
 
@@ -349,15 +349,34 @@ pub fn point_in_polygon(p: &Point, poly: &[Point]) -> PolygonPosition {
     }
 }
 
-/// Twice the signed area of a polygon (positive when counter-clockwise), exactly.
+/// Twice the signed area of a polygon (positive when counter-clockwise), exactly: the sum of
+/// the cross products of consecutive vertices. Terms between integer vertices are summed as
+/// integers (`i128` while small) and only the others as fractions, since every fraction
+/// addition costs a gcd; the value is the same.
 pub fn polygon_area2(poly: &[Point]) -> BigRational {
-    let mut sum = BigRational::zero();
-    for i in 0..poly.len() {
-        let u = &poly[i];
-        let v = &poly[(i + 1) % poly.len()];
-        sum += u.x() * v.y() - v.x() * u.y();
+    let n = poly.len();
+    let mut small: i128 = 0;
+    let mut int = BigInt::zero();
+    let mut frac = BigRational::zero();
+    for i in 0..n {
+        let (u, v) = (&poly[i], &poly[(i + 1) % n]);
+        if let (Some([ux, uy]), Some([vx, vy])) = (u.small, v.small) {
+            // |coordinates| < 2^61, so |term| < 2^123.
+            let term = ux as i128 * vy as i128 - uy as i128 * vx as i128;
+            small = small.checked_add(term).unwrap_or_else(|| {
+                int += small;
+                term
+            });
+        } else {
+            let cross = &u.hx * &v.hy - &v.hx * &u.hy;
+            if u.hw.is_one() && v.hw.is_one() {
+                int += cross;
+            } else {
+                frac += BigRational::new(cross, &u.hw * &v.hw);
+            }
+        }
     }
-    sum
+    frac + BigRational::from_integer(int + small)
 }
 
 #[cfg(test)]

@@ -291,3 +291,50 @@ mod properties {
         }
     }
 }
+
+/// The sum of the cross products, term by term in rationals: the definition
+/// `polygon_area2` computes faster.
+fn area2_by_definition(poly: &[Point]) -> BigRational {
+    let n = poly.len();
+    (0..n)
+        .map(|i| {
+            let (u, v) = (&poly[i], &poly[(i + 1) % n]);
+            u.x() * v.y() - v.x() * u.y()
+        })
+        .sum()
+}
+
+#[test]
+fn polygon_area2_matches_its_definition() {
+    // Small integers, integers past the i128 path, fractions, and terms near 2^123 whose
+    // sum overflows i128.
+    let big = (1i64 << 61) - 1;
+    let vals = [
+        "0",
+        "7",
+        "-3",
+        "7/3",
+        "-5/2",
+        "123456789012345678901234567890",
+        "1/3",
+    ];
+    let mut poly: Vec<Point> = (0..vals.len())
+        .map(|i| q(vals[i], vals[(i * 3 + 1) % vals.len()]))
+        .collect();
+    for k in 3..=poly.len() {
+        assert_eq!(polygon_area2(&poly[..k]), area2_by_definition(&poly[..k]));
+    }
+    poly = (0..40)
+        .map(|i| {
+            let s = if i % 2 == 0 { 1 } else { -1 };
+            p(s * (big - i), -s * (big - 2 * i))
+        })
+        .collect();
+    assert_eq!(polygon_area2(&poly), area2_by_definition(&poly));
+    let sq = [p(0, 0), p(big, 0), p(big, big), p(0, big)];
+    let side = BigRational::from_integer(big.into());
+    assert_eq!(
+        polygon_area2(&sq),
+        &side * &side * BigRational::from_integer(2.into())
+    );
+}
