@@ -3,7 +3,9 @@
 //!
 //! A search stops by its clock: once a signal has arrived, [`InterruptClock`] reads +∞, which
 //! is past every time budget and every exchange deadline, so sessions and portfolios return
-//! their best state within one solver step. Uses `signal-hook` (its handlers only store to
+//! their best state within one solver step. The solve loop and `Portfolio::run` also ask
+//! [`received`] explicitly: a step or crossover that began before the signal would measure
+//! ∞ − ∞ and not stop by the clock alone. Uses `signal-hook` (its handlers only store to
 //! atomics, which is all a signal handler may safely do).
 
 use std::sync::Arc;

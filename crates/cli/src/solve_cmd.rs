@@ -196,8 +196,10 @@ pub(crate) fn solve_one(
             crossover: config.crossover,
         };
         let mut portfolio = Portfolio::new(instance, options, start).map_err(|e| e.to_string())?;
+        // The clock reads +∞ after a signal; the explicit stop also ends a crossover or a
+        // step-capped round that began before it.
         let solution = portfolio
-            .run(&clock)
+            .run(&clock, &|| interrupt::received().is_some())
             .ok_or_else(|| "the solver produced no solution".to_string())?;
         let history = portfolio.history();
         let first = history.first().map(|h| h.elapsed_ms);

@@ -115,7 +115,7 @@ fn portfolio_with_a_step_budget_is_reproducible() {
     let inst = challenge("simple-polygon_20_0dda68ed");
     let run = |seed| {
         let mut p = Portfolio::new(&inst, options(seed, 3, 90, 30), None).unwrap();
-        let sol = p.run(&Frozen).unwrap();
+        let sol = p.run(&Frozen, &|| false).unwrap();
         (solution_to_json(&sol), p.rounds(), p.total_steps(), sol)
     };
     let (a, rounds, steps, sol) = run(4);
@@ -165,7 +165,7 @@ fn portfolio_warm_start_never_ends_worse() {
     let start = feasible(&inst, 2, 20);
     assert_non_obtuse(&inst, &start);
     let mut p = Portfolio::new(&inst, options(1, 2, 60, 20), Some(&start)).unwrap();
-    let sol = p.run(&Frozen).unwrap();
+    let sol = p.run(&Frozen, &|| false).unwrap();
     assert_non_obtuse(&inst, &sol);
     assert!(sol.steiner.len() <= start.steiner.len());
     assert_eq!(
@@ -267,4 +267,41 @@ fn crossover_is_deterministic_and_safe_on_foreign_points() {
         assert_non_obtuse(&inst, &s);
         assert!(s.steiner.len() <= b.steiner.len());
     }
+}
+
+/// A stop raised before a queued crossover begins ends the run at once: the crossover and
+/// the restart after it never start, and the run does not go on to its step cap (without
+/// the stop, it would run 2 × 200,000 steps).
+#[test]
+fn a_stop_before_a_crossover_ends_the_run_at_once() {
+    let inst = challenge("point-set_20_0c4009d9");
+    let b = feasible(&inst, 3, 0);
+    let mut p = Portfolio::new(&inst, options(0, 2, 200_000, 40), None).unwrap();
+    p.workers_mut()[1].receive(Message::Adopt(b));
+    let sol = p.run(&Frozen, &|| true);
+    assert!(sol.is_some(), "the best so far is still returned");
+    assert_eq!(p.total_steps(), 0);
+    assert_eq!(p.workers()[1].restarts(), 0, "the crossover did not start");
+    assert_eq!(p.workers()[1].crossovers(), 0);
+}
+
+/// A stop raised in the middle of a step-capped run ends it within a step (or one crossover
+/// try) per worker: far below the cap, whatever round or crossover was running.
+#[test]
+fn a_stop_during_a_run_ends_it_long_before_the_cap() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let inst = challenge("simple-polygon_20_0dda68ed");
+    let mut p = Portfolio::new(&inst, options(5, 2, 200_000, 40), None).unwrap();
+    // Every stop check before the 300th answers no; each lets at most one step, one
+    // crossover try or one idle round (40 steps) happen.
+    let calls = AtomicUsize::new(0);
+    let stop = || calls.fetch_add(1, Ordering::SeqCst) >= 300;
+    let sol = p.run(&Frozen, &stop).unwrap();
+    assert!(
+        calls.load(Ordering::SeqCst) > 300,
+        "the stop was asked after it was raised"
+    );
+    assert!(p.total_steps() < 20_000, "{} steps", p.total_steps());
+    assert!(p.rounds() >= 1, "the stop came after at least one exchange");
+    assert_eq!(sol.meta["steps"], serde_json::json!(p.total_steps()));
 }
