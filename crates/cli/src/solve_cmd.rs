@@ -571,7 +571,7 @@ mod tests {
     #[test]
     fn a_signal_before_the_next_step_stops_the_search() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../../shared/instances/challenge/point-set_80_1675b331.instance.json");
+            .join("../../tests/fixtures/challenge/point-set_80_1675b331.instance.json");
         let inst =
             nonobtuse_model::parse_instance(&std::fs::read_to_string(path).unwrap()).unwrap();
         interrupt::install().unwrap();

@@ -18,10 +18,10 @@ fn fixtures() -> PathBuf {
 
 const SMALL: [&str; 5] = [
     "ortho_10_d2723dcc",
-    "point-set_10_13860916",
-    "point-set_10_4bcb7c21",
+    "point-set_10_c04b0024",
+    "point-set_10_d009159f",
     "ortho_20_5a9e8244",
-    "point-set_10_7451a2a9",
+    "simple-polygon_10_272aa6ea",
 ];
 
 fn temp_dir(name: &str) -> PathBuf {

@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// A challenge instance file in `../shared` (read-only in CI too).
+/// A challenge instance file of the repository's fixtures (`tests/fixtures/challenge`).
 pub fn challenge(uid: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/instances/challenge")
+        .join("../../tests/fixtures/challenge")
         .join(format!("{uid}.instance.json"))
 }
 
