@@ -20,9 +20,12 @@ import {
   shownBestSteiner,
   startRound,
 } from './group';
+import { helperToFree, solveRequest, workersPerJob } from './dispatch';
 import { EXCHANGE_INTERVAL_MS, groupSeeds } from './portfolio';
 import type { Control, Pace, Reply, Request, SolveOptions } from './protocol';
+import { MetaRequests, groupFinished } from './results';
 
+export { poolSize } from './dispatch';
 export { WorkerRpc } from './rpc';
 
 export interface WorkerLike {
@@ -57,12 +60,6 @@ export interface PoolOptions {
   exchangeMs?: number;
 }
 
-/** Default pool size: one worker per core, minus one for the page, at least one. */
-export function poolSize(hardwareConcurrency: number | undefined): number {
-  const n = Math.floor(hardwareConcurrency ?? 2);
-  return Math.max(1, (Number.isFinite(n) ? n : 2) - 1);
-}
-
 export class SolverPool {
   private readonly slots: Slot[] = [];
   private readonly queue: JobSpec[] = [];
@@ -72,8 +69,8 @@ export class SolverPool {
   private readonly portfolio: boolean;
   private readonly exchangeMs: number;
   private timer: ReturnType<typeof setInterval> | undefined;
-  /** group results waiting for their meta (`meta` requests by job id) */
-  private readonly metas = new Map<number, { slot: Slot; emit: (json: string | undefined) => void }>();
+  /** group results waiting for their meta */
+  private readonly metas = new MetaRequests();
 
   constructor(
     private readonly factory: WorkerFactory,
@@ -210,7 +207,7 @@ export class SolverPool {
       this.onCrash(slot, reply.message);
       return;
     }
-    if (this.onMeta(slot, reply)) return;
+    if (this.metas.onReply(slot, reply)) return;
     if (!('id' in reply) || reply.id !== slot.jobId) return; // stale message of an old job
     const id = slot.jobId;
     if (slot.group) {
@@ -302,40 +299,13 @@ export class SolverPool {
     g.final = undefined;
     const best = g.best;
     const bestSteiner = shownBestSteiner(g, f.progress.bestSteiner);
-    const emit = (json: string | undefined): void => {
-      this.events.reply(g.id, {
-        ...f,
-        progress: { ...f.progress, bestSteiner },
-        solutionJson: json ?? (best ? best.json : f.solutionJson),
-        verified: best ? best.verified : f.verified,
-      });
-    };
+    const emit = (json: string | undefined): void => this.events.reply(g.id, groupFinished(f, best, bestSteiner, json));
     const slot = this.slots.find((s) => s.jobId === undefined) ?? this.slots[0];
     if (!best || !slot) {
       emit(undefined);
       return;
     }
-    this.metas.set(g.id, { slot, emit });
-    slot.worker.postMessage({ type: 'meta', id: g.id, solutionJson: best.json, run: groupRun(g) });
-  }
-
-  /** The answer to a `meta` request (also when the worker has moved on to another job). */
-  private onMeta(slot: Slot, reply: Reply): boolean {
-    if (reply.type !== 'meta' && reply.type !== 'error') return false;
-    const m = this.metas.get(reply.id);
-    if (!m || m.slot !== slot || (reply.type === 'error' && slot.jobId === reply.id)) return false;
-    this.metas.delete(reply.id);
-    // A meta that cannot be written (e.g. a foreign start's) leaves the member's own meta.
-    m.emit(reply.type === 'meta' ? reply.solutionJson : undefined);
-    return true;
-  }
-
-  private dropMetas(slot: Slot): void {
-    for (const [id, m] of this.metas) {
-      if (m.slot !== slot) continue;
-      this.metas.delete(id);
-      m.emit(undefined);
-    }
+    this.metas.request(slot, g.id, best.json, groupRun(g), emit);
   }
 
   private onCrash(slot: Slot, msg: string): void {
@@ -347,7 +317,7 @@ export class SolverPool {
     const lost = slot.jobId;
     const g = slot.group;
     this.slots[i] = this.spawn();
-    this.dropMetas(slot);
+    this.metas.drop(slot);
     if (g) {
       this.release(slot, g);
       if (slot === g.primary && !g.dead) {
@@ -366,18 +336,8 @@ export class SolverPool {
 
   private send(slot: Slot, spec: JobSpec, seed: number, seeds: number[] | undefined, live: boolean): void {
     slot.jobId = spec.id;
-    const member = seeds !== undefined ? slot.member : undefined;
-    slot.worker.postMessage({
-      type: 'solve',
-      id: spec.id,
-      instanceJson: spec.instanceJson,
-      options: { ...spec.options, seed },
-      pace: this.pace,
-      paused: spec.paused,
-      live,
-      ...(spec.startJson !== undefined ? { startJson: spec.startJson } : {}),
-      ...(seeds !== undefined ? { seeds, member: member ?? 0, exchangeMs: this.exchangeMs || EXCHANGE_INTERVAL_MS } : {}),
-    });
+    const group = seeds && { seeds, member: slot.member ?? 0, exchangeMs: this.exchangeMs || EXCHANGE_INTERVAL_MS };
+    slot.worker.postMessage(solveRequest(spec, seed, this.pace, live, group));
   }
 
   private dispatch(): void {
@@ -385,23 +345,20 @@ export class SolverPool {
     const leaving = this.slots.filter((s) => s.leaving).length;
     if (this.queue.length > leaving && idle.length === 0 && this.portfolio) {
       // Make room: the largest group gives up a helper (its best is kept), one per queued job.
-      const groups = [...this.groups.values()].filter((g) => !g.dead && g.members.some((m) => m !== g.primary && !m.leaving));
-      groups.sort((a, b) => b.members.length - a.members.length);
-      const g = groups[0];
-      const helper = g?.members.find((m) => m !== g.primary && !m.leaving);
-      if (g && helper) {
-        helper.leaving = true;
-        helper.worker.postMessage({ type: 'control', id: g.id, action: 'stop' });
+      const free = helperToFree(this.groups.values());
+      if (free) {
+        free.helper.leaving = true;
+        free.helper.worker.postMessage({ type: 'control', id: free.group.id, action: 'stop' });
       }
       return;
     }
     const started: JobSpec[] = [];
     while (started.length < idle.length && this.queue.length > 0) started.push(this.queue.shift()!);
     if (started.length === 0) return;
-    // Without the portfolio (or without spare workers) every job gets one worker, as before.
-    const spare = this.portfolio ? idle.length - started.length : 0;
+    // Without the portfolio (or without spare workers) every job gets one worker.
+    const counts = workersPerJob(idle.length, started.length, this.portfolio);
     started.forEach((spec, k) => {
-      const n = 1 + Math.floor(spare / started.length) + (k < spare % started.length ? 1 : 0);
+      const n = counts[k]!;
       const mine = idle.splice(0, n);
       const live = spec.id === this.liveId;
       if (n === 1) {

@@ -1,48 +1,17 @@
 /// <reference lib="webworker" />
 // The only place where the wasm module runs: instance parsing, exact verification, the search
-// loop, and the portfolio's exchange plan and run meta (both computed in Rust). One solving job
-// at a time per worker (the pool guarantees it); the other requests are answered between slices.
+// loop, and the portfolio's exchange plan and run meta (both computed in Rust). This file owns
+// the solving job (one at a time per worker; the pool guarantees it): its loop, pacing,
+// controls and replies. The requests that need no job are answered between slices by
+// `answer.ts`; the running time is `active-time.ts`'s.
 // The loop yields through a MessageChannel, not setTimeout(0): nested timeouts are clamped to
 // >= 4 ms, a quarter of a 16 ms slice.
 
-import init, { Solver, parseInstance, planExchange, runMeta, solverVersion, verifyAndDraw } from '../wasm/nonobtuse_wasm.js';
+import init, { Solver, solverVersion } from '../wasm/nonobtuse_wasm.js';
+import { ActiveTime } from './active-time';
+import { answer, crash, isCrash, message, post, verify } from './answer';
 import { CROSSOVER_SHARE, EXCHANGE_INTERVAL_MS } from './portfolio';
-import {
-  type Counters,
-  type ExchangeAction,
-  type GroupPlace,
-  type InstanceDrawing,
-  type Pace,
-  type Progress,
-  type Reply,
-  type Request,
-  type Snapshot,
-  type Verified,
-  shouldPost,
-  transferables,
-} from './protocol';
-
-declare const self: DedicatedWorkerGlobalScope;
-
-function post(reply: Reply): void {
-  self.postMessage(reply, transferables(reply));
-}
-
-function message(err: unknown): string {
-  if (err instanceof Error) return err.message;
-  return String(err);
-}
-
-/** A wasm trap (panic, out of memory) leaves the module unusable: report and end the worker. */
-function isCrash(err: unknown): boolean {
-  return err instanceof WebAssembly.RuntimeError;
-}
-
-function crash(err: unknown): never {
-  post({ type: 'fatal', message: `worker crashed: ${message(err)}` });
-  self.close();
-  throw err;
-}
+import { type Counters, type GroupPlace, type Pace, type Progress, type Reply, type Request, type Snapshot, type Verified, shouldPost } from './protocol';
 
 const ready: Promise<void> = init().then(
   () => post({ type: 'ready', version: solverVersion() }),
@@ -64,10 +33,8 @@ interface Job {
   group: GroupPlace | undefined;
   /** a group member whose search has nothing left to do: it waits for a restart */
   exhausted: boolean;
-  /** running time before the current run (pauses excluded) */
-  activeMs: number;
-  /** start of the current run, undefined while paused */
-  runningSince: number | undefined;
+  /** running time (pauses excluded), which the budget limits */
+  time: ActiveTime;
   lastPost: number;
   timer: ReturnType<typeof setTimeout> | undefined;
   /** a yield through the channel is pending */
@@ -86,13 +53,9 @@ channel.port1.onmessage = (): void => {
   tick(j, false);
 };
 
-function verify(instanceJson: string, solutionJson: string): Verified {
-  return verifyAndDraw(instanceJson, solutionJson) as Verified;
-}
-
 /** Running time of the job: wall time while not paused, plus single steps. */
 function elapsed(j: Job): number {
-  return j.activeMs + (j.runningSince === undefined ? 0 : performance.now() - j.runningSince);
+  return j.time.elapsed(performance.now());
 }
 
 function progressOf(j: Job, p: Progress): Progress {
@@ -135,7 +98,7 @@ function runOnce(j: Job, single: boolean): Progress {
       ? j.solver.stepUnits(single ? 1 : j.pace.units)
       : j.solver.step(Math.max(1, Math.min(j.pace.sliceMs, j.budgetMs - elapsed(j))))
   ) as Progress;
-  if (j.runningSince === undefined) j.activeMs += performance.now() - t0;
+  j.time.addWhilePaused(performance.now() - t0);
   return p;
 }
 
@@ -194,8 +157,7 @@ function finish(j: Job, stopped: boolean): void {
   if (j.finished) return;
   j.finished = true;
   clearTimers(j);
-  if (j.runningSince !== undefined) j.activeMs += performance.now() - j.runningSince;
-  j.runningSince = undefined;
+  j.time.pause(performance.now());
   try {
     j.solver.stop();
     const p = progressOf(j, j.solver.progress() as Progress);
@@ -236,29 +198,6 @@ function postPaused(j: Job): void {
   }
 }
 
-/** Requests any worker answers, busy or not: they need the wasm module, not a job. */
-function answer(req: Extract<Request, { type: 'parse' | 'verify' | 'plan' | 'meta' }>): void {
-  try {
-    switch (req.type) {
-      case 'parse':
-        post({ type: 'parsed', id: req.id, instance: parseInstance(req.text) as InstanceDrawing });
-        return;
-      case 'verify':
-        post({ type: 'verified', id: req.id, verified: verify(req.instanceJson, req.solutionJson) });
-        return;
-      case 'plan':
-        post({ type: 'planned', id: req.id, round: req.round, actions: planExchange(req.reports) as ExchangeAction[] });
-        return;
-      case 'meta':
-        post({ type: 'meta', id: req.id, solutionJson: runMeta(req.solutionJson, req.run) });
-        return;
-    }
-  } catch (err) {
-    if (isCrash(err)) crash(err);
-    post({ type: 'error', id: req.id, message: message(err) });
-  }
-}
-
 function start(req: Extract<Request, { type: 'solve' }>): void {
   if (job) {
     post({ type: 'error', id: req.id, message: `worker is busy with job ${job.id}` });
@@ -290,8 +229,7 @@ function start(req: Extract<Request, { type: 'solve' }>): void {
     budgetMs: req.options.timeLimitMs,
     group,
     exhausted: false,
-    activeMs: 0,
-    runningSince: req.paused ? undefined : performance.now(),
+    time: new ActiveTime(performance.now(), req.paused),
     lastPost: -Infinity,
     timer: undefined,
     yielding: false,
@@ -322,15 +260,14 @@ function control(j: Job, action: Extract<Request, { type: 'control' }>['action']
     case 'pause':
       if (j.paused) return;
       j.paused = true;
-      if (j.runningSince !== undefined) j.activeMs += performance.now() - j.runningSince;
-      j.runningSince = undefined;
+      j.time.pause(performance.now());
       clearTimers(j);
       postPaused(j);
       return;
     case 'resume':
       if (!j.paused) return;
       j.paused = false;
-      j.runningSince = performance.now();
+      j.time.resume(performance.now());
       schedule(j);
       return;
     case 'step':
