@@ -196,8 +196,10 @@ pub(crate) fn solve_one(
             crossover: config.crossover,
         };
         let mut portfolio = Portfolio::new(instance, options, start).map_err(|e| e.to_string())?;
+        // The clock reads +∞ after a signal; the explicit stop also ends a crossover or a
+        // step-capped round that began before it.
         let solution = portfolio
-            .run(&clock)
+            .run(&clock, &|| interrupt::received().is_some())
             .ok_or_else(|| "the solver produced no solution".to_string())?;
         let history = portfolio.history();
         let first = history.first().map(|h| h.elapsed_ms);
@@ -569,7 +571,7 @@ mod tests {
     #[test]
     fn a_signal_before_the_next_step_stops_the_search() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../../shared/instances/challenge/point-set_80_1675b331.instance.json");
+            .join("../../tests/fixtures/challenge/point-set_80_1675b331.instance.json");
         let inst =
             nonobtuse_model::parse_instance(&std::fs::read_to_string(path).unwrap()).unwrap();
         interrupt::install().unwrap();
