@@ -11,7 +11,9 @@ T="${1:-30}"
 SIZES="${2:-250 500 1000}"
 SEEDS="${3:-1}"
 KINDS="${4:-point-set ortho simple-polygon exterior exterior-20}"
-cargo build --release -q -p nonobtuse-cli -p nonobtuse-solver --example gen_instance
+# Two builds: with --example, cargo builds only the example, not the CLI binary.
+cargo build --release -q -p nonobtuse-cli
+cargo build --release -q -p nonobtuse-solver --example gen_instance
 OUT="$(mktemp -d)"
 for k in $KINDS; do
   for n in $SIZES; do
