@@ -97,11 +97,27 @@ fn prepare(
         set: BTreeSet::new(),
         boundary: BTreeSet::new(),
     };
+    // A float bounding-box test first: the exact test against every point of every segment
+    // was quadratic in exact arithmetic (seconds at 10,000 points). Rounding is monotone and
+    // the box is widened, so no point on a segment is dropped.
+    let fpts: Vec<(f64, f64)> = points.iter().map(Point::to_f64).collect();
     for &(a, b, is_b) in &segs {
+        let (fa, fb) = (fpts[a], fpts[b]);
+        let slack = 1e-9 * (fa.0.abs() + fa.1.abs() + fb.0.abs() + fb.1.abs() + 1.0);
+        let slack = if slack.is_finite() {
+            slack
+        } else {
+            f64::INFINITY
+        };
+        let (x0, x1) = (fa.0.min(fb.0) - slack, fa.0.max(fb.0) + slack);
+        let (y0, y1) = (fa.1.min(fb.1) - slack, fa.1.max(fb.1) + slack);
         let mut on: Vec<usize> = (0..n)
             .filter(|&w| {
+                let (x, y) = fpts[w];
                 w != a
                     && w != b
+                    // written so that NaN or infinite approximations never drop a point
+                    && !(x < x0 || x > x1 || y < y0 || y > y1)
                     && on_segment(&points[w], &points[a], &points[b]) == SegmentPosition::Interior
             })
             .collect();

@@ -75,10 +75,17 @@ fn affected_since(cdt: &Cdt, cp: &Checkpoint) -> Vec<TriId> {
 /// back to `cp`. Recounts only the triangles changed since `cp` and their neighbours, so
 /// pricing a trial costs time proportional to what it touched.
 pub(crate) fn trial_cost(cdt: &mut Cdt, cp: Checkpoint, base_ns: usize) -> f64 {
+    trial_cost_ns(cdt, cp, base_ns).0
+}
+
+/// [`trial_cost`] and the non-superseded count of the state before the rollback (so that a
+/// caller who then makes the same change knows the new count without a full recount).
+pub(crate) fn trial_cost_ns(cdt: &mut Cdt, cp: Checkpoint, base_ns: usize) -> (f64, usize) {
     let affected = affected_since(cdt, &cp);
     let after = non_superseded_among(cdt, &affected);
     let (steiner, obtuse) = (cdt.steiner_count(), cdt.obtuse_count());
     cdt.rollback(cp);
     let before = non_superseded_among(cdt, &affected);
-    cost_from(steiner, base_ns + after - before, obtuse)
+    let ns = base_ns + after - before;
+    (cost_from(steiner, ns, obtuse), ns)
 }

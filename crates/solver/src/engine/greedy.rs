@@ -8,7 +8,7 @@ use nonobtuse_exact::Point;
 
 use super::Engine;
 use crate::Phase;
-use crate::cost::{cost_from, non_superseded_count, trial_cost};
+use crate::cost::{cost_from, non_superseded_count, trial_cost_ns};
 use crate::snap::inner_point;
 
 /// Lookahead is on once at most this many obtuse triangles are left (or a quarter of the
@@ -37,7 +37,8 @@ impl Engine {
     pub(super) fn greedy_move(&mut self, targets: &[TriId]) {
         let base_ns = non_superseded_count(&self.cdt);
         let base = cost_from(self.cdt.steiner_count(), base_ns, self.cdt.obtuse_count());
-        let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId)> = Vec::new();
+        // (cost, bits, order, point, obtuse vertex, hint, non-superseded count after it)
+        let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId, usize)> = Vec::new();
         let mut order = 0usize;
         let mut seen: std::collections::BTreeSet<Point> = std::collections::BTreeSet::new();
         for &t in targets {
@@ -53,11 +54,11 @@ impl Engine {
                 if bits > self.bit_cap || !seen.insert(p.clone()) {
                     continue;
                 }
-                if let Some(c) = self.trial(&p, t, base_ns) {
+                if let Some((c, ns)) = self.trial(&p, t, base_ns) {
                     // Simpler coordinates win among near-equal moves (and keep later
                     // arithmetic fast).
                     let c = c + self.strategy().bit_weight * bits as f64;
-                    scored.push((c, bits, order, p, qv, t));
+                    scored.push((c, bits, order, p, qv, t, ns));
                     order += 1;
                 }
             }
@@ -80,8 +81,9 @@ impl Engine {
             let mut best_v = f64::INFINITY;
             #[allow(clippy::needless_range_loop)]
             for i in 0..roots {
-                let (c0, p, hint) = (scored[i].0, scored[i].3.clone(), scored[i].5);
-                let v = self.trial2(&p, c0, hint);
+                let (c0, p, hint, ns) =
+                    (scored[i].0, scored[i].3.clone(), scored[i].5, scored[i].6);
+                let v = self.trial2(&p, c0, hint, ns);
                 if v < best_v - 1e-9 {
                     best_v = v;
                     best_i = i;
@@ -91,14 +93,16 @@ impl Engine {
         } else {
             0
         };
-        let (_, _, _, p, qv, _) = scored.remove(chosen);
+        let (_, _, _, p, qv, _, chosen_ns) = scored.remove(chosen);
         let mut used = vec![qv];
         self.apply(p, qv);
         // Batch: other clearly improving moves for other targets, re-checked on the new
-        // state (they were scored on the old one).
+        // state (they were scored on the old one). The non-superseded count after a move is
+        // the one its trial found (the same insertion into the same state): a full recount
+        // per applied move was linear in the size of the state.
         let mut extra = 0;
-        let mut now_ns = non_superseded_count(&self.cdt);
-        for (c, bits, _, p, qv, hint) in scored {
+        let mut now_ns = chosen_ns;
+        for (c, bits, _, p, qv, hint, _) in scored {
             if extra >= BATCH || self.phase != Phase::Construct {
                 break;
             }
@@ -106,24 +110,24 @@ impl Engine {
                 continue;
             }
             let now = cost_from(self.cdt.steiner_count(), now_ns, self.cdt.obtuse_count());
-            let Some(c2) = self.trial(&p, hint, now_ns) else {
+            let Some((c2, ns2)) = self.trial(&p, hint, now_ns) else {
                 continue;
             };
             if c2 + self.strategy().bit_weight * (bits as f64) < now - 0.5 {
                 used.push(qv);
                 self.apply(p, qv);
-                now_ns = non_superseded_count(&self.cdt);
+                now_ns = ns2;
                 extra += 1;
             }
         }
     }
 
-    /// Inserts `p` on trial and returns the cost afterwards (None if the insertion fails or
-    /// adds no point).
+    /// Inserts `p` on trial and returns the cost afterwards and the non-superseded count
+    /// (None if the insertion fails or adds no point).
     ///
     /// `base_ns` is the current state's non-superseded count: the trial recounts only the
     /// triangles the insertion touched (a full recount per trial dominated large states).
-    pub(super) fn trial(&mut self, p: &Point, hint: TriId, base_ns: usize) -> Option<f64> {
+    pub(super) fn trial(&mut self, p: &Point, hint: TriId, base_ns: usize) -> Option<(f64, usize)> {
         let before = self.cdt.steiner_count();
         let scale = if self.cdt.is_triangle(hint) {
             self.longest_f64(hint)
@@ -141,9 +145,9 @@ impl Engine {
         let touched = self.cdt.touched_since(&cp);
         let needles_after = self.needles_among(&touched) as f64;
         let crowd = self.strategy().crowd_weight * self.crowding(p, &cp, scale);
-        let cost = trial_cost(&mut self.cdt, cp, base_ns);
+        let (cost, ns) = trial_cost_ns(&mut self.cdt, cp, base_ns);
         let needles = needles_after - self.needles_among(&touched) as f64;
-        Some(cost + self.strategy().sliver_weight * needles + crowd)
+        Some((cost + self.strategy().sliver_weight * needles + crowd, ns))
     }
 
     /// Longest edge of triangle `t` (floats).
@@ -201,8 +205,9 @@ impl Engine {
             .count()
     }
 
-    /// Best cost after inserting `p` and then one follow-up among triangles it created.
-    fn trial2(&mut self, p: &Point, base: f64, hint: TriId) -> f64 {
+    /// Best cost after inserting `p` and then one follow-up among triangles it created
+    /// (`ns`: the non-superseded count after `p`, from its trial).
+    fn trial2(&mut self, p: &Point, base: f64, hint: TriId, ns: usize) -> f64 {
         let cp = self.cdt.checkpoint();
         if self.cdt.insert_from(p.clone(), hint).is_err() {
             self.cdt.rollback(cp);
@@ -220,9 +225,8 @@ impl Engine {
             }
         }
         kids.truncate(LOOKAHEAD_CHILDREN);
-        let ns = non_superseded_count(&self.cdt);
         for (k, h) in &kids {
-            if let Some(c) = self.trial(k, *h, ns) {
+            if let Some((c, _)) = self.trial(k, *h, ns) {
                 best = best.min(c);
             }
         }

@@ -37,6 +37,19 @@ const MAX_RESETS: u32 = 4;
 /// cost does not rise all did worse on the hardest ones.
 const PRUNE_EVERY: u64 = 10;
 
+/// A state with at most this many obtuse triangles is copied whenever it is a new best (of
+/// the run, or of the attempt for resets). Above it, a new best is copied only once it has a
+/// tenth fewer obtuse triangles than the last copy: a copy costs time linear in the size of
+/// the state, and early in a large construction nearly every step is a new best (copying
+/// each was quadratic in the size). The challenge's instances (at most 250 points) start with
+/// at most 302 obtuse triangles, so for them every best is copied as before.
+const COPY_EVERY_BEST_FROM: usize = 512;
+
+/// A new best with `obtuse` triangles is worth copying when the last copy had `copied`.
+fn worth_copy(obtuse: usize, copied: usize) -> bool {
+    obtuse <= COPY_EVERY_BEST_FROM || obtuse.saturating_mul(10) <= copied.saturating_mul(9)
+}
+
 #[derive(Clone)]
 struct Best {
     obtuse: usize,
@@ -65,8 +78,10 @@ pub struct Engine {
     /// Fewest obtuse triangles in this attempt, and the construction step it was reached.
     attempt_min: (usize, u64),
     n: usize,
-    /// The state with the fewest obtuse triangles in this attempt.
+    /// The state with the fewest obtuse triangles in this attempt (see [`worth_copy`]).
     attempt_best: Option<Cdt>,
+    /// Obtuse triangles of `attempt_best`.
+    attempt_copied: usize,
     /// Returns to `attempt_best` in this attempt.
     resets: u32,
     /// Phase B search (remove, merge, triple, cluster moves).
@@ -125,6 +140,7 @@ impl Engine {
             attempt_min: (usize::MAX, 0),
             n: n as usize,
             attempt_best: None,
+            attempt_copied: usize::MAX,
             resets: 0,
             improver: Improver::new(seed ^ 0x9e37_79b9_7f4a_7c15),
             bit_cap: instance
@@ -183,9 +199,14 @@ impl Engine {
             .map(|b| b.steiner)
     }
 
-    /// The best solution so far (without solver meta).
+    /// The best solution so far (without solver meta): the best copy, or the current state
+    /// when it is better (a large state's new bests are not all copied, see [`worth_copy`]).
     pub fn best_solution(&self) -> Option<Solution> {
-        self.best.as_ref().map(|b| b.solution.clone())
+        let now = (self.cdt.obtuse_count(), self.cdt.steiner_count());
+        match &self.best {
+            Some(b) if (b.obtuse, b.steiner) <= now => Some(b.solution.clone()),
+            _ => Some(solution_from_cdt(&self.cdt, &self.uid)),
+        }
     }
 
     fn rand_below(&mut self, n: usize) -> usize {
@@ -212,7 +233,7 @@ impl Engine {
         let steiner = self.cdt.steiner_count();
         let better = match &self.best {
             None => true,
-            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner),
+            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner) && worth_copy(obtuse, b.obtuse),
         };
         if better {
             let solution = solution_from_cdt(&self.cdt, &self.uid);
@@ -307,7 +328,10 @@ impl Engine {
         let obt = self.cdt.obtuse_count();
         if obt < self.attempt_min.0 {
             self.attempt_min = (obt, self.construct_steps);
-            self.attempt_best = Some(self.cdt.clone());
+            if self.attempt_best.is_none() || worth_copy(obt, self.attempt_copied) {
+                self.attempt_best = Some(self.cdt.clone());
+                self.attempt_copied = obt;
+            }
         }
         let stall = 40 + self.n as u64 / 2;
         if self.construct_steps - self.attempt_min.1 > stall

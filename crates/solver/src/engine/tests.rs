@@ -1,7 +1,7 @@
 //! Unit tests of the engine's Phase A moves on small and copied challenge instances.
 
 use super::*;
-use crate::cost::{non_superseded_count, trial_cost};
+use crate::cost::{non_superseded_count, trial_cost, trial_cost_ns};
 
 fn inst(points: &[(i64, i64)], boundary: &[usize]) -> Instance {
     Instance {
@@ -94,6 +94,48 @@ fn trial_cost_matches_a_full_recount() {
         }
     }
     assert!(checked >= 20, "only {checked} trial insertions");
+}
+
+#[test]
+fn a_trial_predicts_the_count_after_the_same_insertion() {
+    // greedy_move carries a trial's non-superseded count over to the move it applies
+    // (inserted without a hint, as `apply` does) instead of recounting the whole state.
+    let inst = challenge("point-set_60_27bc003d");
+    let mut e = Engine::new(&inst, 2).unwrap();
+    for _ in 0..5 {
+        e.construct_step();
+    }
+    let base = non_superseded_count(&e.cdt);
+    let mut checked = 0;
+    for t in e.cdt.obtuse_triangles().into_iter().take(12) {
+        for p in e.candidates(t) {
+            let cp = e.cdt.checkpoint();
+            if e.cdt.insert_from(p.clone(), t).is_err() {
+                e.cdt.rollback(cp);
+                continue;
+            }
+            let (_, ns) = trial_cost_ns(&mut e.cdt, cp, base);
+            let cp = e.cdt.checkpoint();
+            if e.cdt.insert(p).is_ok() {
+                assert_eq!(ns, non_superseded_count(&e.cdt));
+                checked += 1;
+            }
+            e.cdt.rollback(cp);
+        }
+    }
+    assert!(checked >= 20, "only {checked} insertions");
+}
+
+#[test]
+fn bests_are_copied_each_time_up_to_the_threshold_then_per_tenth() {
+    use super::{COPY_EVERY_BEST_FROM, worth_copy};
+    let m = COPY_EVERY_BEST_FROM;
+    assert!(worth_copy(0, 1) && worth_copy(m, m + 1) && worth_copy(m - 1, m));
+    // Above the threshold: only once a tenth fewer than the last copy.
+    assert!(!worth_copy(m + 1, m + 2));
+    assert!(!worth_copy(1000, 1100));
+    assert!(worth_copy(990, 1100));
+    assert!(worth_copy(5000, usize::MAX));
 }
 
 #[test]
