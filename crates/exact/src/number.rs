@@ -84,6 +84,30 @@ pub fn parse_rational(s: &str) -> Result<BigRational, ParseNumberError> {
     Ok(BigRational::new(numerator, denominator))
 }
 
+/// `p / q` reduced, as `BigRational::new` gives it, with the reduction in machine integers
+/// (a big-integer gcd costs far more, on wasm32 most of all). `None` when `q` is zero.
+///
+/// ```
+/// use nonobtuse_exact::number::ratio_i128;
+/// assert_eq!(ratio_i128(6, -4).unwrap().to_string(), "-3/2");
+/// assert!(ratio_i128(1, 0).is_none());
+/// ```
+pub fn ratio_i128(p: i128, q: i128) -> Option<BigRational> {
+    if q == 0 {
+        return None;
+    }
+    if p == i128::MIN || q == i128::MIN {
+        return Some(BigRational::new(p.into(), q.into()));
+    }
+    let g = crate::point::gcd_u128(p.unsigned_abs(), q.unsigned_abs()) as i128;
+    let (p, q) = if q < 0 {
+        (-p / g, -q / g)
+    } else {
+        (p / g, q / g)
+    };
+    Some(BigRational::new_raw(p.into(), q.into()))
+}
+
 /// Writes a reduced `"p"` or `"p/q"` with `q > 0`.
 pub fn format_rational(r: &BigRational) -> String {
     // `BigRational` is always kept reduced with a positive denominator.
@@ -187,6 +211,35 @@ mod tests {
         assert_eq!(format_rational(&q("6/4")), "3/2");
         let big = "123456789012345678901234567890123456789";
         assert_eq!(format_rational(&q(big)), big);
+    }
+
+    #[test]
+    fn machine_integer_reduction_matches_big_rationals() {
+        let edge = [
+            i128::MIN,
+            i128::MIN + 1,
+            -(1 << 100),
+            -7,
+            -1,
+            0,
+            1,
+            6,
+            1 << 100,
+            i128::MAX,
+        ];
+        let small = (-12i128..=12).chain(edge);
+        for p in small.clone() {
+            for q in small.clone() {
+                let expected = (q != 0).then(|| BigRational::new(p.into(), q.into()));
+                let got = ratio_i128(p, q);
+                assert_eq!(got, expected, "{p}/{q}");
+                // Reduced with a positive denominator, like `BigRational::new`.
+                if let Some(r) = got {
+                    assert!(r.denom().is_positive(), "{p}/{q}");
+                    assert!(r.numer().gcd(r.denom()).is_one(), "{p}/{q}");
+                }
+            }
+        }
     }
 
     #[test]

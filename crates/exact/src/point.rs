@@ -31,6 +31,51 @@ pub struct Point {
     pub(crate) approx: [f64; 2],
     pub(crate) filter_ok: bool,
     pub(crate) small: Option<[i64; 2]>,
+    /// `(X, Y, W)` when each is below [`HSMALL_LIMIT`] in magnitude: rational points with
+    /// short coordinates (most Steiner points) then take machine-integer exact stages.
+    pub(crate) hsmall: Option<[i64; 3]>,
+}
+
+/// Homogeneous coordinates below this magnitude take the `i64`/`i128` exact stages: a
+/// product of two is below 2^62, a 2×2 minor below 2^63, and a product of two minors (or of
+/// a minor and an entry) fits `i128` with room for the sums.
+pub(crate) const HSMALL_LIMIT: i64 = 1 << 31;
+
+/// Integers that fit here take the machine-integer normalisation in
+/// [`Point::from_homogeneous`] and [`Point::new`]: negation and the exact divisions below
+/// cannot overflow.
+const NORM_LIMIT: u128 = 1 << 126;
+
+/// gcd by the binary algorithm (no 128-bit division, which is a library call on wasm32);
+/// `gcd(0, b) = b`.
+pub(crate) fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// `v` as an `i128` of magnitude below [`NORM_LIMIT`].
+fn norm_small(v: &BigInt) -> Option<i128> {
+    v.to_i128().filter(|x| x.unsigned_abs() < NORM_LIMIT)
+}
+
+fn big(v: i128) -> BigInt {
+    BigInt::from(v)
 }
 
 fn approx_of(r: &BigRational) -> (f64, bool) {
@@ -42,6 +87,22 @@ fn approx_of(r: &BigRational) -> (f64, bool) {
 impl Point {
     /// A point from exact coordinates.
     pub fn new(x: BigRational, y: BigRational) -> Point {
+        // The same canonical form in machine integers when the parts are short.
+        if let (Some(nx), Some(dx), Some(ny), Some(dy)) = (
+            x.numer().to_i64(),
+            x.denom().to_i64(),
+            y.numer().to_i64(),
+            y.denom().to_i64(),
+        ) && dx > 0
+            && dy > 0
+        {
+            // |parts| < 2^63, so every value below stays under 2^126.
+            let (nx, dx, ny, dy) = (nx as i128, dx as i128, ny as i128, dy as i128);
+            let g = gcd_u128(dx as u128, dy as u128) as i128;
+            let hw = dx / g * dy;
+            let (hx, hy) = (nx * (hw / dx), ny * (hw / dy));
+            return Point::from_parts(x, y, big(hx), big(hy), big(hw));
+        }
         let hw = x.denom().lcm(y.denom());
         let hx = x.numer() * (&hw / x.denom());
         let hy = y.numer() * (&hw / y.denom());
@@ -63,6 +124,14 @@ impl Point {
         } else {
             None
         };
+        let hsmall = match (hx.to_i64(), hy.to_i64(), hw.to_i64()) {
+            (Some(a), Some(b), Some(c))
+                if a.abs() < HSMALL_LIMIT && b.abs() < HSMALL_LIMIT && c < HSMALL_LIMIT =>
+            {
+                Some([a, b, c])
+            }
+            _ => None,
+        };
         Point {
             x,
             y,
@@ -72,6 +141,7 @@ impl Point {
             approx: [fx, fy],
             filter_ok: okx && oky,
             small,
+            hsmall,
         }
     }
 
@@ -87,6 +157,9 @@ impl Point {
         } else {
             (x, y, w)
         };
+        if let (Some(x), Some(y), Some(w)) = (norm_small(&x), norm_small(&y), norm_small(&w)) {
+            return Some(Point::from_homogeneous_small(x, y, w));
+        }
         // Reduce each coordinate once; gcd(X, Y, W) = gcd(gx, gy) then comes cheaply, and
         // with it divided out W is the lcm of the reduced denominators: canonical.
         let gx = x.gcd(&w);
@@ -100,6 +173,17 @@ impl Point {
             (x / &g, y / &g, w / &g)
         };
         Some(Point::from_parts(rx, ry, hx, hy, hw))
+    }
+
+    /// [`Point::from_homogeneous`] for `w > 0` and magnitudes below [`NORM_LIMIT`]: the same
+    /// reductions in machine integers, so the result is the same canonical point.
+    fn from_homogeneous_small(x: i128, y: i128, w: i128) -> Point {
+        let gx = gcd_u128(x.unsigned_abs(), w as u128) as i128;
+        let gy = gcd_u128(y.unsigned_abs(), w as u128) as i128;
+        let rx = BigRational::new_raw(big(x / gx), big(w / gx));
+        let ry = BigRational::new_raw(big(y / gy), big(w / gy));
+        let g = gcd_u128(gx as u128, gy as u128) as i128;
+        Point::from_parts(rx, ry, big(x / g), big(y / g), big(w / g))
     }
 
     /// The homogeneous form `(X, Y, W)`: `x = X / W`, `y = Y / W`, `W > 0`, gcd 1.
@@ -183,6 +267,11 @@ impl Point {
     /// In homogeneous integers, with d = (b − a)·Wa·Wb and e = (p − a)·Wp·Wa:
     /// t = (e·d)·Wb / ((d·d)·Wp) and foot = (A·(d·d)·Wp + (e·d)·d) / (Wa·(d·d)·Wp).
     fn foot_where(p: &Point, a: &Point, b: &Point, strict: bool) -> Option<Point> {
+        if let (Some(ph), Some(ah), Some(bh)) = (p.hsmall, a.hsmall, b.hsmall)
+            && let Some(r) = Point::foot_small(ph, ah, bh, strict)
+        {
+            return r;
+        }
         let dx = &b.hx * &a.hw - &a.hx * &b.hw;
         let dy = &b.hy * &a.hw - &a.hy * &b.hw;
         let dd = &dx * &dx + &dy * &dy;
@@ -199,6 +288,35 @@ impl Point {
         let x = &a.hx * &ddw + &ed * &dx;
         let y = &a.hy * &ddw + &ed * &dy;
         Point::from_homogeneous(x, y, &a.hw * &ddw)
+    }
+
+    /// [`Point::foot_where`] in `i128` for entries below 2^31; `None` when an intermediate
+    /// overflows (then the big-integer path decides), else the same answer.
+    fn foot_small(
+        [px, py, pw]: [i64; 3],
+        [ax, ay, aw]: [i64; 3],
+        [bx, by, bw]: [i64; 3],
+        strict: bool,
+    ) -> Option<Option<Point>> {
+        // Differences of products of two entries fit i64; their squares and products i128.
+        let w = |v: i64| i128::from(v);
+        let dx = w(bx * aw - ax * bw);
+        let dy = w(by * aw - ay * bw);
+        let dd = (dx * dx).checked_add(dy * dy)?;
+        if dd == 0 {
+            return Some(None);
+        }
+        let ex = w(px * aw - ax * pw);
+        let ey = w(py * aw - ay * pw);
+        let ed = (ex * dx).checked_add(ey * dy)?;
+        let ddw = dd.checked_mul(w(pw))?;
+        if strict && (ed <= 0 || ed.checked_mul(w(bw))? >= ddw) {
+            return Some(None);
+        }
+        let x = w(ax).checked_mul(ddw)?.checked_add(ed.checked_mul(dx)?)?;
+        let y = w(ay).checked_mul(ddw)?.checked_add(ed.checked_mul(dy)?)?;
+        let hw = w(aw).checked_mul(ddw)?;
+        Some(Point::from_homogeneous(big(x), big(y), big(hw)))
     }
 
     /// Squared Euclidean distance, exactly.
@@ -223,7 +341,18 @@ impl Point {
 
 impl PartialEq for Point {
     fn eq(&self, other: &Point) -> bool {
-        self.x == other.x && self.y == other.y
+        // The f64 images are a function of the exact value, so different bits mean different
+        // points; the homogeneous form is canonical (W > 0, gcd 1), so it decides the rest
+        // without the continued-fraction comparison `BigRational` equality runs.
+        let bits = |p: &Point| p.approx.map(f64::to_bits);
+        if bits(self) != bits(other) {
+            return false;
+        }
+        match (self.hsmall, other.hsmall) {
+            (Some(a), Some(b)) => a == b,
+            (None, None) => self.hw == other.hw && self.hx == other.hx && self.hy == other.hy,
+            _ => false, // canonical forms of different sizes
+        }
     }
 }
 impl Eq for Point {}
@@ -248,7 +377,19 @@ impl PartialOrd for Point {
 impl Ord for Point {
     /// Lexicographic: by x, then by y.
     fn cmp(&self, other: &Point) -> Ordering {
-        self.x.cmp(&other.x).then_with(|| self.y.cmp(&other.y))
+        // X1/W1 against X2/W2 with W > 0: compare X1·W2 with X2·W1.
+        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (self.hsmall, other.hsmall) {
+            // Products of two entries below 2^31 fit i64.
+            return (ax * bw)
+                .cmp(&(bx * aw))
+                .then_with(|| (ay * bw).cmp(&(by * aw)));
+        }
+        if self.hw == other.hw {
+            return self.hx.cmp(&other.hx).then_with(|| self.hy.cmp(&other.hy));
+        }
+        (&self.hx * &other.hw)
+            .cmp(&(&other.hx * &self.hw))
+            .then_with(|| (&self.hy * &other.hw).cmp(&(&other.hy * &self.hw)))
     }
 }
 

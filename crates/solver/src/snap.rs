@@ -10,7 +10,8 @@
 //! Results are exact rationals; they lie in the requested interval only up to float
 //! rounding, so every user checks what it builds exactly.
 
-use nonobtuse_exact::{BigRational, Point, number::simplest_in_closed};
+use nonobtuse_exact::number::{ratio_i128, simplest_in_closed};
+use nonobtuse_exact::{BigRational, Point};
 
 use crate::geom::strictly_inside;
 use crate::screen::screened;
@@ -73,7 +74,7 @@ pub fn simplest_f64(lo: f64, hi: f64) -> Option<(i128, i128)> {
 /// The simplest rational in `[v - r, v + r]` (r > 0).
 pub fn simple_near(v: f64, r: f64) -> Option<BigRational> {
     if let Some((p, q)) = simplest_f64(v - r, v + r) {
-        return Some(BigRational::new(p.into(), q.into()));
+        return ratio_i128(p, q);
     }
     let lo = rat(v - r)?;
     let hi = rat(v + r)?;

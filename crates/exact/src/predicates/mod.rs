@@ -117,6 +117,15 @@ fn det3(m: [[&BigInt; 3]; 3]) -> BigInt {
         + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
 }
 
+/// [`det3`] for entries below 2^31 in magnitude: every 2×2 minor fits i64, every term is
+/// below 2^94.
+fn det3_small(m: [[i64; 3]; 3]) -> i128 {
+    let minor = |r: usize, c1: usize, c2: usize| {
+        i128::from(m[1][c1] * m[2][c2] - m[1][c2] * m[2][c1]) * i128::from(m[0][r])
+    };
+    minor(0, 1, 2) - minor(1, 0, 2) + minor(2, 0, 1)
+}
+
 /// Sign of the cross product (b − a) × (c − a).
 fn orient_sign(a: &Point, b: &Point, c: &Point) -> i8 {
     if a.filter_ok && b.filter_ok && c.filter_ok {
@@ -135,6 +144,9 @@ fn orient_sign(a: &Point, b: &Point, c: &Point) -> i8 {
             ax as i128, ay as i128, bx as i128, by as i128, cx as i128, cy as i128,
         );
         return sign_i128((bx - ax) * (cy - ay) - (by - ay) * (cx - ax));
+    }
+    if let (Some(pa), Some(pb), Some(pc)) = (a.hsmall, b.hsmall, c.hsmall) {
+        return sign_i128(det3_small([pa, pb, pc]));
     }
     sign_big(&det3([
         [&a.hx, &a.hy, &a.hw],
@@ -170,6 +182,15 @@ fn dot_sign(a: &Point, b: &Point, c: &Point) -> i8 {
             ax as i128, ay as i128, bx as i128, by as i128, cx as i128, cy as i128,
         );
         return sign_i128((ax - bx) * (cx - bx) + (ay - by) * (cy - by));
+    }
+    if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) =
+        (a.hsmall, b.hsmall, c.hsmall)
+    {
+        // Entries below 2^31: each difference of products fits i64, each product of two
+        // differences is below 2^126.
+        let (ux, uy) = (ax * bw - bx * aw, ay * bw - by * aw);
+        let (vx, vy) = (cx * bw - bx * cw, cy * bw - by * cw);
+        return sign_i128(ux as i128 * vx as i128 + uy as i128 * vy as i128);
     }
     let ux = &a.hx * &b.hw - &b.hx * &a.hw;
     let uy = &a.hy * &b.hw - &b.hy * &a.hw;

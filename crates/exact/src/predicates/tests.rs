@@ -269,7 +269,105 @@ mod properties {
             .prop_map(|(n, d)| BigRational::new(n.into(), d.into()))
     }
 
+    fn slow_dot(a: &Point, b: &Point, c: &Point) -> i8 {
+        let v = (a.x() - b.x()) * (c.x() - b.x()) + (a.y() - b.y()) * (c.y() - b.y());
+        if v.is_positive() {
+            1
+        } else if v.is_negative() {
+            -1
+        } else {
+            0
+        }
+    }
+
+    /// Short rationals (machine-integer stages) and long ones (beyond 2^63: big integers).
+    fn any_rat() -> impl Strategy<Value = BigRational> {
+        prop_oneof![
+            rat(),
+            (-40i64..40, 1i64..12).prop_map(|(n, d)| BigRational::new(n.into(), d.into())),
+            (any::<i64>(), 1u32..40, any::<i64>()).prop_map(|(n, shift, d)| {
+                let n = BigInt::from(n) << shift;
+                let d = BigInt::from(d.unsigned_abs().max(1)) << (shift / 2);
+                BigRational::new(n, d)
+            }),
+        ]
+    }
+
+    fn exact_sign(v: &BigRational) -> i8 {
+        if v.is_positive() {
+            1
+        } else if v.is_negative() {
+            -1
+        } else {
+            0
+        }
+    }
+
     proptest! {
+        #[test]
+        fn point_equality_and_order_match_the_coordinates(ax in any_rat(), ay in any_rat(), bx in any_rat(), by in any_rat(), same_x: bool) {
+            // `Eq`/`Ord` decide on the canonical homogeneous form; they must agree with
+            // comparing the exact coordinates lexicographically.
+            let bx = if same_x { ax.clone() } else { bx };
+            let a = Point::new(ax.clone(), ay.clone());
+            let b = Point::new(bx.clone(), by.clone());
+            let expected = ax.cmp(&bx).then_with(|| ay.cmp(&by));
+            prop_assert_eq!(a.cmp(&b), expected);
+            prop_assert_eq!(a == b, expected == std::cmp::Ordering::Equal);
+            let a2 = Point::new(ax, ay);
+            prop_assert!(a == a2);
+            prop_assert_eq!(a.cmp(&a2), std::cmp::Ordering::Equal);
+        }
+
+        #[test]
+        fn homogeneous_points_are_canonical_on_every_path(x in any::<i64>(), y in any::<i64>(), w in any::<i64>(), shift in 0u32..80) {
+            // Short inputs take the machine-integer reduction, shifted ones the big-integer
+            // one: both must give the point the rationals give, in canonical form.
+            prop_assume!(w != 0);
+            let (x, y, w) = (BigInt::from(x) << shift, BigInt::from(y) << shift, BigInt::from(w) << (shift / 3));
+            let p = Point::from_homogeneous(x.clone(), y.clone(), w.clone()).expect("w != 0");
+            let r = Point::new(BigRational::new(x, w.clone()), BigRational::new(y, w));
+            prop_assert_eq!(p.x(), r.x());
+            prop_assert_eq!(p.y(), r.y());
+            prop_assert_eq!(p.homogeneous(), r.homogeneous());
+            let (hx, hy, hw) = p.homogeneous();
+            prop_assert!(hw.is_positive());
+            prop_assert!(num_integer::Integer::gcd(&num_integer::Integer::gcd(hx, hy), hw) == BigInt::from(1));
+        }
+
+        #[test]
+        fn dot_and_orient_match_rational_arithmetic_at_exact_zeros(ax in any_rat(), ay in any_rat(), bx in any_rat(), by in any_rat(), t in any_rat(), nudge in -2i64..=2) {
+            // c makes an exact right angle at b (and then a slightly nudged one), and the
+            // collinear point e an exact zero of orient: the filter cannot decide these.
+            let a = Point::new(ax, ay);
+            let b = Point::new(bx, by);
+            let (ux, uy) = (a.x() - b.x(), a.y() - b.y());
+            let eps = BigRational::new(nudge.into(), 1_000_003.into());
+            let c = Point::new(b.x() - &uy * &t + &eps, b.y() + &ux * &t);
+            prop_assert_eq!(dot_sign(&a, &b, &c), slow_dot(&a, &b, &c));
+            prop_assert_eq!(dot_sign(&c, &b, &a), slow_dot(&c, &b, &a));
+            let e = Point::new(a.x() + &ux * &t, a.y() + &uy * &t + &eps);
+            prop_assert_eq!(orient_sign(&a, &b, &e), slow_orient(&a, &b, &e));
+            prop_assert_eq!(orient_sign(&e, &a, &b), slow_orient(&e, &a, &b));
+            prop_assert_eq!(exact_sign(&Point::distance2(&a, &e)) == 0, a == e);
+        }
+
+        #[test]
+        fn feet_match_the_rational_projection(pts in proptest::collection::vec((any_rat(), any_rat()), 3)) {
+            // Short points take the i128 construction (or fall back on overflow), long ones
+            // big integers: each must give the rational formula's point.
+            let [p, a, b] = [0, 1, 2].map(|i| Point::new(pts[i].0.clone(), pts[i].1.clone()));
+            match Point::projection_parameter(&p, &a, &b) {
+                None => prop_assert!(Point::foot(&p, &a, &b).is_none()),
+                Some(t) => {
+                    let f = Point::lerp(&a, &b, &t);
+                    prop_assert_eq!(Point::foot(&p, &a, &b), Some(f.clone()));
+                    let inside = t.is_positive() && t < BigRational::from_integer(1.into());
+                    prop_assert_eq!(Point::foot_inside_segment(&p, &a, &b), inside.then_some(f));
+                }
+            }
+        }
+
         #[test]
         fn filtered_orient_matches_rational_arithmetic(ax in rat(), ay in rat(), bx in rat(), by in rat(), t in rat()) {
             let a = Point::new(ax, ay);
