@@ -2,7 +2,7 @@
 //! against the normal solver, one table row per instance file.
 //!
 //! `cargo run --release -p nonobtuse-solver --example small_search -- [--seeds N]
-//! [--steps S] [--cluster M] [--cluster-nodes C] [--nodes T] [--scratch X] [--plateau P] [--best CSV] FILE...`
+//! [--steps S] [--cluster M] [--cluster-nodes C] [--nodes T] [--scratch X] [--plateau P] [--global 0|1] [--best CSV] FILE...`
 //!
 //! Columns: uid, n, best known (from `--best`, the reference CSV), the normal solver's best
 //! over the seeds, the search's result, its node count, wall and CPU seconds.
@@ -45,6 +45,7 @@ fn main() {
             "--nodes" => o.max_nodes = val("--nodes"),
             "--scratch" => o.scratch_nodes = val("--scratch"),
             "--plateau" => o.plateau_moves = val("--plateau") as usize,
+            "--global" => o.global = val("--global") != 0,
             "--best" => best_csv = args.next(),
             _ => files.push(a),
         }

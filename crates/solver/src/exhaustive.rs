@@ -36,10 +36,12 @@ use nonobtuse_cdt::{Cdt, TriId, VertexId};
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 
+use crate::candidates::global::{GlobalPool, arrangement_points, steiner_feet};
 use crate::candidates::hole::{components, hole_candidates};
 use crate::candidates::local::for_repair as local_candidates;
 use crate::candidates::tidy;
-use crate::screen::{Disk, obtuse_disks, tri_disk};
+use crate::engine::Engine;
+use crate::screen::{Disk, in_all_disks, obtuse_disks, tri_disk};
 use crate::warm_start::{cdt_from_solution, solution_from_cdt};
 use crate::{Session, SolverError, SolverOptions};
 
@@ -85,6 +87,8 @@ pub struct Search {
     /// Plateau moves (re-solves with as many points, to a state not seen before) that
     /// [`Search::improve`] may make when no cluster improves.
     pub plateau_moves: usize,
+    /// Configuration-independent candidates (see [`Search::with_global`]).
+    global: Option<GlobalPool>,
     stats: SearchStats,
 }
 
@@ -125,8 +129,18 @@ impl Search {
             pool: Vec::new(),
             forbid: Vec::new(),
             plateau_moves: 0,
+            global: None,
             stats: SearchStats::default(),
         }
+    }
+
+    /// Adds the configuration-independent candidates of [`crate::candidates::global`] (built
+    /// from `input`, the CDT of the instance without Steiner points) to every branching:
+    /// input feet, Thales points and segment midpoints in the target's circumdisk, feet of the
+    /// current Steiner points, and circle-arrangement cells.
+    pub fn with_global(mut self, input: &Cdt) -> Search {
+        self.global = Some(GlobalPool::new(input));
+        self
     }
 
     /// The counters so far.
@@ -243,6 +257,11 @@ impl Search {
         obtuse.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let all: Vec<TriId> = obtuse.iter().map(|o| o.1).collect();
         let parts = components(cdt, &all);
+        let disks: Vec<Disk> = if self.global.is_some() {
+            obtuse_disks(cdt)
+        } else {
+            Vec::new()
+        };
         let mut best: Option<Vec<Point>> = None;
         for &(_, t) in obtuse.iter().take(TARGET_CHOICES) {
             let mut c = local_candidates(cdt, t, &need);
@@ -250,6 +269,22 @@ impl Search {
                 let hole = grow(cdt, part);
                 if hole.len() <= MAX_HOLE {
                     c.extend(hole_candidates(cdt, &hole, &need));
+                }
+            }
+            if let (Some(g), Some(d)) = (&self.global, tri_disk(cdt, t)) {
+                let before = c.len();
+                c.extend(g.in_disk(d).cloned());
+                c.extend(steiner_feet(cdt, g.segments(), d));
+                c.extend(arrangement_points(cdt, d, &disks));
+                if !need.is_empty() {
+                    let mut i = before;
+                    while i < c.len() {
+                        if in_all_disks(&c[i], &need) {
+                            i += 1;
+                        } else {
+                            c.swap_remove(i);
+                        }
+                    }
                 }
             }
             if let Some((cf, r2)) = tri_disk(cdt, t) {
@@ -281,96 +316,161 @@ impl Search {
             return 0;
         }
         let start = cdt.steiner_count();
-        let mut visited: Vec<u64> = vec![cdt.steiner_hash()];
-        let mut plateau_left = self.plateau_moves;
-        // Plateau moves keep the count, so wherever the walk ends is as good as its start.
-        loop {
-            match self.cluster_pass(cdt, max_cluster, cluster_nodes, false, &visited) {
-                Pass::Improved => {
-                    visited.push(cdt.steiner_hash());
-                    continue;
-                }
-                Pass::OutOfNodes => break,
-                Pass::Nothing => {}
-            }
-            if plateau_left == 0 {
-                break;
-            }
-            plateau_left -= 1;
-            if !matches!(
-                self.cluster_pass(cdt, max_cluster, cluster_nodes, true, &visited),
-                Pass::Improved
-            ) {
-                break;
-            }
-            visited.push(cdt.steiner_hash());
-        }
-        self.call_limit = u64::MAX;
-        self.pool.clear();
+        let mut walk = Walk::new(cdt, max_cluster, cluster_nodes, self.plateau_moves);
+        while walk.step(self, cdt) != WalkStep::Done {}
         let saved = start.saturating_sub(cdt.steiner_count());
         self.stats.saved += saved as u64;
         saved
     }
 
-    /// One pass over the clusters of 1 to `max_cluster` nearby Steiner points: the first
-    /// re-solve with one point fewer (or, with `plateau`, as many points, ending in a state
-    /// not in `visited`) is kept.
-    fn cluster_pass(
+    /// Re-solves one cluster: deletes it and completes with `budget` insertions (states in
+    /// `visited` do not count when `plateau`). Kept only if it improves (or, with
+    /// `plateau`, ends somewhere new); otherwise `cdt` is as before.
+    fn resolve_cluster(
         &mut self,
         cdt: &mut Cdt,
-        max_cluster: usize,
+        cluster: &[VertexId],
         cluster_nodes: u64,
         plateau: bool,
         visited: &[u64],
-    ) -> Pass {
-        let first = if plateau { 2 } else { 1 };
-        for m in first..=max_cluster {
-            let steiner = cdt.steiner_vertices();
-            if steiner.len() < m {
-                break;
-            }
-            let mut seen: Vec<Vec<VertexId>> = Vec::new();
-            for &s in &steiner {
-                if self.stats.nodes >= self.max_nodes {
-                    self.stats.exhausted = true;
-                    return Pass::OutOfNodes;
-                }
-                let mut cluster = nearest(cdt, s, &steiner, m);
-                cluster.sort_unstable();
-                if seen.contains(&cluster) {
-                    continue;
-                }
-                seen.push(cluster.clone());
-                let before = cdt.steiner_count();
-                let cp = cdt.checkpoint();
-                self.pool = cluster.iter().map(|&v| cdt.point(v).clone()).collect();
-                if cluster.iter().any(|&v| cdt.remove(v).is_err()) {
-                    cdt.rollback(cp);
-                    continue;
-                }
-                self.stats.clusters += 1;
-                let budget = if plateau { m } else { m - 1 };
-                if plateau {
-                    self.forbid = visited.to_vec();
-                }
-                let found = self.complete_within(cdt, budget, cluster_nodes);
-                self.forbid.clear();
-                if found && (plateau || cdt.steiner_count() < before) {
-                    cdt.commit(cp);
-                    return Pass::Improved;
-                }
-                cdt.rollback(cp);
-            }
+    ) -> bool {
+        let before = cdt.steiner_count();
+        let cp = cdt.checkpoint();
+        self.pool = cluster.iter().map(|&v| cdt.point(v).clone()).collect();
+        if cluster.iter().any(|&v| cdt.remove(v).is_err()) {
+            cdt.rollback(cp);
+            self.pool.clear();
+            return false;
         }
-        Pass::Nothing
+        self.stats.clusters += 1;
+        let m = cluster.len();
+        let budget = if plateau { m } else { m - 1 };
+        if plateau {
+            self.forbid = visited.to_vec();
+        }
+        let found = self.complete_within(cdt, budget, cluster_nodes);
+        self.forbid.clear();
+        self.pool.clear();
+        self.call_limit = u64::MAX;
+        if found && (plateau || cdt.steiner_count() < before) {
+            cdt.commit(cp);
+            true
+        } else {
+            cdt.rollback(cp);
+            false
+        }
     }
 }
 
-/// The outcome of one cluster pass.
-enum Pass {
+/// What one [`Walk::step`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WalkStep {
+    /// A cluster re-solve saved a point (or made a plateau move).
     Improved,
-    Nothing,
-    OutOfNodes,
+    /// One cluster was tried without success.
+    Tried,
+    /// No cluster is left to try (or the search's node budget ran out).
+    Done,
+}
+
+/// The cluster walk of [`Search::improve`] one cluster at a time, so a caller can stop
+/// between clusters (anytime): passes over the clusters of 1 to `max_cluster` nearby
+/// Steiner points, keeping the first re-solve with one point fewer; when a pass finds
+/// none, up to `plateau_moves` passes that keep the count but end in a state not visited
+/// before (clusters of 2 and more), each followed by improving passes again.
+#[derive(Debug, Clone)]
+pub struct Walk {
+    max_cluster: usize,
+    cluster_nodes: u64,
+    plateau_left: usize,
+    visited: Vec<u64>,
+    plateau: bool,
+    m: usize,
+    idx: usize,
+    seen: Vec<Vec<VertexId>>,
+    done: bool,
+}
+
+impl Walk {
+    /// A walk from the non-obtuse `cdt`.
+    pub fn new(cdt: &Cdt, max_cluster: usize, cluster_nodes: u64, plateau_moves: usize) -> Walk {
+        Walk {
+            max_cluster,
+            cluster_nodes,
+            plateau_left: plateau_moves,
+            visited: vec![cdt.steiner_hash()],
+            plateau: false,
+            m: 1,
+            idx: 0,
+            seen: Vec::new(),
+            done: cdt.obtuse_count() != 0,
+        }
+    }
+
+    fn restart_pass(&mut self, plateau: bool) {
+        self.plateau = plateau;
+        self.m = if plateau { 2 } else { 1 };
+        self.idx = 0;
+        self.seen.clear();
+    }
+
+    /// The next untried cluster of the current pass, advancing the cursor; `None` when the
+    /// pass is over.
+    fn next_cluster(&mut self, cdt: &Cdt) -> Option<Vec<VertexId>> {
+        let steiner = cdt.steiner_vertices();
+        while self.m <= self.max_cluster && steiner.len() >= self.m {
+            while self.idx < steiner.len() {
+                let s = steiner[self.idx];
+                self.idx += 1;
+                let mut cluster = nearest(cdt, s, &steiner, self.m);
+                cluster.sort_unstable();
+                if !self.seen.contains(&cluster) {
+                    self.seen.push(cluster.clone());
+                    return Some(cluster);
+                }
+            }
+            self.m += 1;
+            self.idx = 0;
+            self.seen.clear();
+        }
+        None
+    }
+
+    /// Tries the next cluster on `cdt` (which must be the state the walk left).
+    pub fn step(&mut self, search: &mut Search, cdt: &mut Cdt) -> WalkStep {
+        loop {
+            if self.done {
+                return WalkStep::Done;
+            }
+            if search.stats.nodes >= search.max_nodes {
+                search.stats.exhausted = true;
+                self.done = true;
+                return WalkStep::Done;
+            }
+            let Some(cluster) = self.next_cluster(cdt) else {
+                // Pass over: a plateau pass follows an improving one while moves are left.
+                if self.plateau || self.plateau_left == 0 {
+                    self.done = true;
+                    return WalkStep::Done;
+                }
+                self.plateau_left -= 1;
+                self.restart_pass(true);
+                continue;
+            };
+            let plateau = self.plateau;
+            if search.resolve_cluster(cdt, &cluster, self.cluster_nodes, plateau, &self.visited) {
+                self.visited.push(cdt.steiner_hash());
+                self.restart_pass(false);
+                return WalkStep::Improved;
+            }
+            return WalkStep::Tried;
+        }
+    }
+
+    /// The walk has nothing left to try.
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
 }
 
 /// `part` plus the region triangles across its unconstrained edges.
@@ -422,6 +522,8 @@ pub struct SmallOptions {
     pub scratch_nodes: u64,
     /// Plateau moves per improvement run (see [`Search::plateau_moves`]).
     pub plateau_moves: usize,
+    /// Add the configuration-independent candidates ([`Search::with_global`]).
+    pub global: bool,
 }
 
 impl Default for SmallOptions {
@@ -437,6 +539,7 @@ impl Default for SmallOptions {
             max_nodes: 24_000,
             scratch_nodes: 0,
             plateau_moves: 30,
+            global: true,
         }
     }
 }
@@ -460,6 +563,18 @@ pub fn solve_small(
     options: &SmallOptions,
 ) -> Result<SmallResult, SolverError> {
     let mut search = Search::new(options.max_nodes);
+    if options.global {
+        let input = Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        )
+        .map_err(|source| SolverError::Triangulation {
+            uid: instance.uid.clone(),
+            source,
+        })?;
+        search = search.with_global(&input);
+    }
     search.plateau_moves = options.plateau_moves;
     let mut best: Option<Cdt> = None;
     let mut normal_best: Option<usize> = None;
@@ -533,4 +648,145 @@ pub fn solve_small(
         normal_best,
         stats: search.stats.clone(),
     })
+}
+
+/// Instances with at most this many input points get the systematic search inside every
+/// [`Session`] (see [`SmallDriver`]). At 20 points a cluster re-solve of a few hundred
+/// states takes a fraction of a second; the challenge's next size up (40) has states
+/// several times larger, where the normal improver's cheaper moves make better use of time.
+pub const SMALL_MAX_POINTS: usize = 30;
+
+/// Engine steps of each normal-solver run before its best solution is handed to the
+/// cluster walk (the default of [`SmallOptions::steps`]).
+const ENGINE_ROUND_STEPS: u64 = 3000;
+/// States per cluster re-solve in the session's walk (one walk step tries one cluster).
+const DRIVER_CLUSTER_NODES: u64 = 400;
+/// Largest cluster of the session's walk.
+const DRIVER_MAX_CLUSTER: usize = 4;
+/// Plateau moves per walk.
+const DRIVER_PLATEAU_MOVES: usize = 30;
+
+/// The systematic search wired into a [`Session`] on small instances: rounds of
+/// the normal solver ([`ENGINE_ROUND_STEPS`] steps, a fresh seed each round after the
+/// first), each round's best handed to a cluster [`Walk`] with the global candidates, one
+/// cluster per session step. The best non-obtuse state over all rounds and walks is kept,
+/// so the session is anytime; the schedule depends only on the seed and the steps done
+/// (never on the budget), so a longer budget extends the same run.
+pub(crate) struct SmallDriver {
+    instance: Instance,
+    seed: u64,
+    round: u64,
+    search: Search,
+    walk: Option<(Walk, Cdt)>,
+    best: Option<(usize, Solution)>,
+    /// Steps of the driver's own (walk steps and hand-offs).
+    steps: u64,
+    /// Steps of the engines retired by restarts.
+    retired: u64,
+}
+
+impl SmallDriver {
+    /// A driver for `instance` when it is small enough, else `None`.
+    pub(crate) fn for_instance(instance: &Instance, seed: u64) -> Option<SmallDriver> {
+        if instance.points.len() > SMALL_MAX_POINTS {
+            return None;
+        }
+        let input = Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        )
+        .ok()?;
+        let mut search = Search::new(u64::MAX).with_global(&input);
+        search.plateau_moves = DRIVER_PLATEAU_MOVES;
+        Some(SmallDriver {
+            instance: instance.clone(),
+            seed,
+            round: 0,
+            search,
+            walk: None,
+            best: None,
+            steps: 0,
+            retired: 0,
+        })
+    }
+
+    /// Steps done outside the current engine.
+    pub(crate) fn steps(&self) -> u64 {
+        self.steps + self.retired
+    }
+
+    /// Steiner count of the best non-obtuse state the driver holds.
+    pub(crate) fn best_steiner(&self) -> Option<usize> {
+        self.best.as_ref().map(|b| b.0)
+    }
+
+    /// The best non-obtuse solution the driver holds (without solver meta).
+    pub(crate) fn best_solution(&self) -> Option<&Solution> {
+        self.best.as_ref().map(|b| &b.1)
+    }
+
+    fn offer(&mut self, cdt: &Cdt) {
+        if cdt.obtuse_count() == 0 && self.best.as_ref().is_none_or(|b| cdt.steiner_count() < b.0) {
+            self.best = Some((
+                cdt.steiner_count(),
+                solution_from_cdt(cdt, &self.instance.uid),
+            ));
+        }
+    }
+
+    /// One unit of work: an engine step, a hand-off of the engine's best to a new walk, one
+    /// cluster of the walk, or a restart of the engine with the next seed.
+    pub(crate) fn step(&mut self, engine: &mut Engine) {
+        if let Some((walk, cdt)) = &mut self.walk {
+            self.steps += 1;
+            let r = walk.step(&mut self.search, cdt);
+            if r == WalkStep::Improved {
+                let c = cdt.clone();
+                self.offer(&c);
+            }
+            if r == WalkStep::Done {
+                self.walk = None;
+                self.restart(engine);
+            }
+            return;
+        }
+        let feasible = engine.best_feasible_steiner().is_some();
+        let round_over = engine.steps() >= ENGINE_ROUND_STEPS || engine.finished();
+        // Without any non-obtuse state yet, the engine keeps going: a restart would lose it.
+        if !round_over || (!feasible && self.best.is_none() && !engine.finished()) {
+            engine.step();
+            return;
+        }
+        self.steps += 1;
+        let start = engine
+            .best_solution()
+            .filter(|_| feasible)
+            .and_then(|sol| cdt_from_solution(&self.instance, &sol).ok());
+        match start {
+            Some(cdt) => {
+                self.offer(&cdt);
+                let walk = Walk::new(
+                    &cdt,
+                    DRIVER_MAX_CLUSTER,
+                    DRIVER_CLUSTER_NODES,
+                    DRIVER_PLATEAU_MOVES,
+                );
+                self.walk = Some((walk, cdt));
+            }
+            None => self.restart(engine),
+        }
+    }
+
+    /// Replaces the engine by a fresh one with the next round's seed.
+    fn restart(&mut self, engine: &mut Engine) {
+        self.round += 1;
+        let seed = self
+            .seed
+            .wrapping_add(self.round.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        if let Ok(e) = Engine::new(&self.instance, seed) {
+            self.retired += engine.steps();
+            *engine = e;
+        }
+    }
 }

@@ -183,6 +183,8 @@ pub struct Session {
     history: Vec<HistoryPoint>,
     /// Steiner count of the solution a warm start began from.
     warm_start: Option<usize>,
+    /// The systematic search on small instances (see [`exhaustive::SMALL_MAX_POINTS`]).
+    small: Option<exhaustive::SmallDriver>,
 }
 
 impl Session {
@@ -194,7 +196,8 @@ impl Session {
                 uid: instance.uid.clone(),
                 source,
             })?;
-        Ok(Session::with_engine(engine, options, None))
+        let small = exhaustive::SmallDriver::for_instance(instance, options.seed);
+        Ok(Session::with_engine(engine, options, None, small))
     }
 
     /// Starts a session from an existing solution of `instance` (ours or anyone's): the
@@ -218,14 +221,21 @@ impl Session {
                 source,
             }
         })?;
+        let small = exhaustive::SmallDriver::for_instance(instance, options.seed);
         Ok(Session::with_engine(
             engine,
             options,
             Some(solution.steiner.len()),
+            small,
         ))
     }
 
-    fn with_engine(engine: Engine, options: SolverOptions, warm_start: Option<usize>) -> Session {
+    fn with_engine(
+        engine: Engine,
+        options: SolverOptions,
+        warm_start: Option<usize>,
+        small: Option<exhaustive::SmallDriver>,
+    ) -> Session {
         let mut s = Session {
             engine,
             options,
@@ -234,6 +244,7 @@ impl Session {
             stopped: false,
             history: Vec::new(),
             warm_start,
+            small,
         };
         if s.engine.obtuse() == 0 {
             s.first_feasible_ms = Some(0.0);
@@ -244,12 +255,12 @@ impl Session {
 
     /// Appends a history point if the best non-obtuse count improved.
     fn record_history(&mut self) {
-        if let Some(best) = self.engine.best_feasible_steiner()
+        if let Some(best) = self.best_feasible_steiner()
             && self.history.last().is_none_or(|h| best < h.best_steiner)
         {
             self.history.push(HistoryPoint {
                 elapsed_ms: self.elapsed_ms,
-                steps: self.engine.steps(),
+                steps: self.steps(),
                 best_steiner: best,
             });
         }
@@ -267,17 +278,40 @@ impl Session {
         &self.options
     }
 
+    /// Steps done (over all engines of a small-instance search).
+    fn steps(&self) -> u64 {
+        self.engine.steps() + self.small.as_ref().map_or(0, |d| d.steps())
+    }
+
+    /// The best non-obtuse count: the engine's or the small-instance search's.
+    fn best_feasible_steiner(&self) -> Option<usize> {
+        let e = self.engine.best_feasible_steiner();
+        match self.small.as_ref().and_then(|d| d.best_steiner()) {
+            Some(d) => Some(e.map_or(d, |e| e.min(d))),
+            None => e,
+        }
+    }
+
     fn budget_left(&self) -> bool {
         !self.stopped
-            && self
-                .options
-                .max_steps
-                .is_none_or(|m| self.engine.steps() < m)
-            && !self.engine.finished()
+            && self.options.max_steps.is_none_or(|m| self.steps() < m)
+            // The small-instance search restarts a finished engine; nothing beats 0 points.
+            && match &self.small {
+                Some(_) => self.best_feasible_steiner() != Some(0),
+                None => !self.engine.finished(),
+            }
+    }
+
+    /// One unit of work: the small-instance search's on small instances, else the engine's.
+    fn advance(&mut self) {
+        match self.small.as_mut() {
+            Some(d) => d.step(&mut self.engine),
+            None => self.engine.step(),
+        }
     }
 
     fn one_step(&mut self) {
-        self.engine.step();
+        self.advance();
         if self.first_feasible_ms.is_none() && self.engine.obtuse() == 0 {
             self.first_feasible_ms = Some(self.elapsed_ms);
         }
@@ -302,7 +336,7 @@ impl Session {
         let base = self.elapsed_ms;
         while self.budget_left() && self.elapsed_ms < self.options.time_limit_ms {
             // Time is recorded before the step so that first_feasible_ms includes it.
-            self.engine.step();
+            self.advance();
             self.elapsed_ms = base + (clock.now_ms() - start);
             if self.first_feasible_ms.is_none() && self.engine.obtuse() == 0 {
                 self.first_feasible_ms = Some(self.elapsed_ms);
@@ -332,9 +366,9 @@ impl Session {
             },
             steiner: self.engine.steiner(),
             obtuse: self.engine.obtuse(),
-            best_steiner: self.engine.best_feasible_steiner(),
+            best_steiner: self.best_feasible_steiner(),
             elapsed_ms: self.elapsed_ms,
-            steps: self.engine.steps(),
+            steps: self.steps(),
             first_feasible_ms: self.first_feasible_ms,
             done,
         }
@@ -365,7 +399,14 @@ impl Session {
     /// The best solution so far: the non-obtuse one with the fewest Steiner points, or the
     /// state with the fewest obtuse triangles if none is non-obtuse yet.
     pub fn best_solution(&self) -> Option<Solution> {
-        let mut sol = self.engine.best_solution()?;
+        let small = self
+            .small
+            .as_ref()
+            .and_then(|d| Some((d.best_steiner()?, d.best_solution()?)));
+        let mut sol = match (small, self.engine.best_feasible_steiner()) {
+            (Some((k, s)), e) if e.is_none_or(|e| k < e) => s.clone(),
+            _ => self.engine.best_solution()?,
+        };
         self.run_meta().write_to(&mut sol);
         Some(sol)
     }
@@ -376,7 +417,7 @@ impl Session {
         let mut m = RunMeta::new(self.options.seed);
         m.time_limit_ms = Some(self.options.time_limit_ms);
         m.max_steps = self.options.max_steps;
-        m.steps = self.engine.steps();
+        m.steps = self.steps();
         m.warm_start_steiner = self.warm_start;
         m
     }

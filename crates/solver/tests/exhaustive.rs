@@ -30,6 +30,7 @@ fn small_options() -> SmallOptions {
         max_nodes: 5_000,
         scratch_nodes: 500,
         plateau_moves: 3,
+        global: true,
     }
 }
 

@@ -14,6 +14,7 @@
 //! - [`hole`]: single points that re-solve a hole left by removed Steiner points.
 
 pub(crate) mod center;
+pub(crate) mod global;
 pub(crate) mod hole;
 pub(crate) mod local;
 pub(crate) mod segment;
