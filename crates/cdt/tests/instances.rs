@@ -14,7 +14,7 @@ struct Inst {
 }
 
 fn load_all() -> Vec<Inst> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/instances");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
     let mut files = Vec::new();
     for sub in ["challenge", "examples"] {
         let dir = root.join(sub);

@@ -20,10 +20,10 @@ fn instance_files(dir: &Path) -> Vec<PathBuf> {
 
 #[test]
 fn all_shared_instances_load_and_validate() {
-    let shared = repo_root().join("../shared/instances");
+    let fixtures = repo_root().join("tests/fixtures");
     let mut count = 0;
     for sub in ["challenge", "examples"] {
-        for path in instance_files(&shared.join(sub)) {
+        for path in instance_files(&fixtures.join(sub)) {
             let text = std::fs::read_to_string(&path).unwrap();
             let inst = parse_instance(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(

@@ -207,10 +207,10 @@ proptest! {
 /// panic on real geometry with constraints, collinear boundary points and large coordinates.
 #[test]
 fn empty_solutions_for_all_shared_instances_are_rejected() {
-    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/instances");
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
     let mut count = 0;
     for sub in ["challenge", "examples"] {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(shared.join(sub))
+        let mut files: Vec<PathBuf> = std::fs::read_dir(fixtures.join(sub))
             .unwrap()
             .map(|e| e.unwrap().path())
             .collect();
