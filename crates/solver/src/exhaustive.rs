@@ -539,7 +539,10 @@ impl Default for SmallOptions {
             max_nodes: 24_000,
             scratch_nodes: 0,
             plateau_moves: 30,
-            global: true,
+            // Off by measurement: on the 9 challenge instances with n <= 20 that stay above
+            // the best known, the global candidates gave the same counts (none better) at
+            // 3-4x the CPU time and nodes (`small_search --global 1`).
+            global: false,
         }
     }
 }
@@ -656,6 +659,14 @@ pub fn solve_small(
 /// several times larger, where the normal improver's cheaper moves make better use of time.
 pub const SMALL_MAX_POINTS: usize = 30;
 
+/// Sessions run the small-instance search: off by measurement. At `--steps 6000` (seed 0,
+/// about 2-4 CPU s) on the 11 challenge instances with n <= 20 above the best known and 12
+/// unseen generated ones (10-20 points), it matched the plain engine on 22 and lost a point
+/// on one (`simple-polygon-exterior_20_92dcd467`, 21 vs 20): restarting the engine with a
+/// new seed after each walk throws away the engine's own later gains. Follow-up: continue
+/// the same engine between walks, then measure again.
+const SMALL_IN_SESSION: bool = false;
+
 /// Engine steps of each normal-solver run before its best solution is handed to the
 /// cluster walk (the default of [`SmallOptions::steps`]).
 const ENGINE_ROUND_STEPS: u64 = 3000;
@@ -665,11 +676,13 @@ const DRIVER_CLUSTER_NODES: u64 = 400;
 const DRIVER_MAX_CLUSTER: usize = 4;
 /// Plateau moves per walk.
 const DRIVER_PLATEAU_MOVES: usize = 30;
+/// The walk uses the global candidates: off, as [`SmallOptions::global`] (same counts at
+/// several times the cost on the small challenge instances).
+const DRIVER_GLOBAL: bool = false;
 
 /// The systematic search wired into a [`Session`] on small instances: rounds of
 /// the normal solver ([`ENGINE_ROUND_STEPS`] steps, a fresh seed each round after the
-/// first), each round's best handed to a cluster [`Walk`] with the global candidates, one
-/// cluster per session step. The best non-obtuse state over all rounds and walks is kept,
+/// first), each round's best handed to a cluster [`Walk`], one cluster per session step. The best non-obtuse state over all rounds and walks is kept,
 /// so the session is anytime; the schedule depends only on the seed and the steps done
 /// (never on the budget), so a longer budget extends the same run.
 pub(crate) struct SmallDriver {
@@ -688,16 +701,19 @@ pub(crate) struct SmallDriver {
 impl SmallDriver {
     /// A driver for `instance` when it is small enough, else `None`.
     pub(crate) fn for_instance(instance: &Instance, seed: u64) -> Option<SmallDriver> {
-        if instance.points.len() > SMALL_MAX_POINTS {
+        if !SMALL_IN_SESSION || instance.points.len() > SMALL_MAX_POINTS {
             return None;
         }
-        let input = Cdt::new(
-            instance.points.clone(),
-            &instance.boundary,
-            &instance.constraints,
-        )
-        .ok()?;
-        let mut search = Search::new(u64::MAX).with_global(&input);
+        let mut search = Search::new(u64::MAX);
+        if DRIVER_GLOBAL {
+            let input = Cdt::new(
+                instance.points.clone(),
+                &instance.boundary,
+                &instance.constraints,
+            )
+            .ok()?;
+            search = search.with_global(&input);
+        }
         search.plateau_moves = DRIVER_PLATEAU_MOVES;
         Some(SmallDriver {
             instance: instance.clone(),

@@ -1,7 +1,7 @@
 //! Anytime and monotone: a session's run does not depend on its budget, so a longer budget
 //! extends the same run (the shorter run's curve is a prefix of the longer one's) and its
-//! best count is never worse. Checked on a small instance (the systematic search of
-//! `exhaustive::SmallDriver` drives the session) and a larger one (the normal engine).
+//! best count is never worse. Checked on a small instance (where `exhaustive::SmallDriver`
+//! drives the session when `SMALL_IN_SESSION` is on) and a larger one.
 
 mod common;
 use common::{assert_non_obtuse, challenge};
@@ -64,8 +64,8 @@ fn larger_instance_longer_budget_extends_the_same_run() {
     assert_monotone("simple-polygon-exterior-20_40_317d3f6d", 1, 600);
 }
 
-/// On a small instance the session runs the plain engine with its own seed first, so once
-/// that round is over its best is never worse than the engine's alone.
+/// On a small instance the session runs the plain engine with its own seed first (with or
+/// without the small-instance search), so its best is never worse than the engine's alone.
 #[test]
 fn small_session_is_never_worse_than_its_first_engine_round() {
     for uid in [
