@@ -3,8 +3,8 @@
 //! Everything here is exact: [`Point`] holds rational coordinates, and every predicate
 //! ([`orient`], [`angle_at`], [`incircle`], …) returns the true sign for those coordinates.
 //! Predicates are *filtered*: a floating-point evaluation with a proven error bound decides
-//! most calls, an `i128` evaluation decides small integer inputs, and big integers decide the
-//! rest (exact zeros — collinear points, right angles, cocircular quadruples — always reach
+//! most calls, an `i128` evaluation decides small integer inputs and short rationals, and big
+//! integers decide the rest (exact zeros — collinear points, right angles, cocircular quadruples — always reach
 //! an exact stage, so those stages must be fast too).
 //!
 //! ```

@@ -4,7 +4,8 @@
 //! 1. f64 on the cached approximations, accepted only when the result exceeds a forward
 //!    error bound (coordinates carry a relative error of at most 2^-53 from rounding, and
 //!    every operation adds one more rounding; the constants below over-approximate both);
-//! 2. `i128` when every point is a small integer;
+//! 2. `i128` when every point is a small integer, or (orient, angle) when every point's
+//!    homogeneous form has entries below 2^31 (short rationals, most Steiner points);
 //! 3. big integers on the homogeneous form (`x = X/W`, `y = Y/W`, `W > 0`).
 
 use num_bigint::BigInt;
