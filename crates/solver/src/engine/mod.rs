@@ -98,6 +98,9 @@ pub struct Engine {
     /// it (0: none). Removal only depends on the star, so an unchanged star is skipped: on
     /// large states most Steiner points are far from recent moves.
     prune_failed: Vec<u64>,
+    /// Steiner hash after the last prune that removed points, consecutive prunes that
+    /// came back to it, and the construction step before which prunes pause.
+    prune_cycle: (u64, u32, u64),
 }
 
 impl Engine {
@@ -153,6 +156,7 @@ impl Engine {
             lepp: !instance.constraints.is_empty() || !is_axis_parallel(instance),
             initial_obtuse: cdt_initial_obtuse,
             prune_failed: Vec::new(),
+            prune_cycle: (0, 0, 0),
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -368,7 +372,22 @@ impl Engine {
         // are often needed later (pruning them always cost 5 points on the 13 ortho
         // instances).
         let prune_now = !self.axis || since_best > stall / 3;
-        if prune_now && self.construct_steps.is_multiple_of(PRUNE_EVERY) && self.prune() > 0 {
+        if prune_now
+            && self.construct_steps >= self.prune_cycle.2
+            && self.construct_steps.is_multiple_of(PRUNE_EVERY)
+            && self.prune() > 0
+        {
+            // A prune that returns to the Steiner set of the previous one undid every point
+            // since: the greedy moves and the prunes are cycling. Let the points stay for a
+            // while (twice as long each time it happens again).
+            let h = self.cdt.steiner_hash();
+            if h == self.prune_cycle.0 {
+                self.prune_cycle.1 += 1;
+                let pause = PRUNE_EVERY << self.prune_cycle.1.min(8);
+                self.prune_cycle.2 = self.construct_steps + pause;
+            } else {
+                self.prune_cycle = (h, 0, 0);
+            }
             return;
         }
         let targets = self.targets();
