@@ -65,16 +65,7 @@ pub fn solve_small(
 ) -> Result<SmallResult, SolverError> {
     let mut search = Search::new(options.max_nodes);
     if options.global {
-        let input = Cdt::new(
-            instance.points.clone(),
-            &instance.boundary,
-            &instance.constraints,
-        )
-        .map_err(|source| SolverError::Triangulation {
-            uid: instance.uid.clone(),
-            source,
-        })?;
-        search = search.with_global(&input);
+        search = search.with_global(&input_cdt(instance)?);
     }
     search.plateau_moves = options.plateau_moves;
     let mut best: Option<Cdt> = None;
@@ -111,15 +102,7 @@ pub fn solve_small(
     }
     search.max_nodes = u64::MAX;
     if options.scratch_nodes > 0 {
-        let mut cdt = Cdt::new(
-            instance.points.clone(),
-            &instance.boundary,
-            &instance.constraints,
-        )
-        .map_err(|source| SolverError::Triangulation {
-            uid: instance.uid.clone(),
-            source,
-        })?;
+        let mut cdt = input_cdt(instance)?;
         // From one below the best count down: each success is a new best; iterative
         // deepening from the lower bound spent the whole budget on hopeless small budgets.
         let mut left = options.scratch_nodes;
@@ -204,13 +187,7 @@ impl SmallDriver {
         }
         let mut search = Search::new(u64::MAX);
         if DRIVER_GLOBAL {
-            let input = Cdt::new(
-                instance.points.clone(),
-                &instance.boundary,
-                &instance.constraints,
-            )
-            .ok()?;
-            search = search.with_global(&input);
+            search = search.with_global(&input_cdt(instance).ok()?);
         }
         search.plateau_moves = DRIVER_PLATEAU_MOVES;
         Some(SmallDriver {
@@ -303,4 +280,18 @@ impl SmallDriver {
             *engine = e;
         }
     }
+}
+
+/// The CDT of the input alone (no Steiner points), the start of the complete search and the
+/// base of the global candidates.
+fn input_cdt(instance: &Instance) -> Result<Cdt, SolverError> {
+    Cdt::new(
+        instance.points.clone(),
+        &instance.boundary,
+        &instance.constraints,
+    )
+    .map_err(|source| SolverError::Triangulation {
+        uid: instance.uid.clone(),
+        source,
+    })
 }
