@@ -4,22 +4,14 @@
 //! drives the session when `SMALL_IN_SESSION` is on) and a larger one.
 
 mod common;
-use common::{assert_non_obtuse, challenge};
+use common::{assert_non_obtuse, challenge, steps_session};
 
 use nonobtuse_model::Instance;
+use nonobtuse_solver::HistoryPoint;
 use nonobtuse_solver::internals::Engine;
-use nonobtuse_solver::{HistoryPoint, Session, SolverOptions};
 
 fn run(instance: &Instance, seed: u64, steps: u64) -> (Vec<HistoryPoint>, Option<usize>) {
-    let mut s = Session::new(
-        instance,
-        SolverOptions {
-            seed,
-            time_limit_ms: f64::INFINITY,
-            max_steps: Some(steps),
-        },
-    )
-    .unwrap();
+    let mut s = steps_session(instance, seed, steps);
     // Uneven slices: the slicing must not matter either.
     let mut k = 1;
     while !s.step_units(k).done {

@@ -3,7 +3,7 @@
 //! the insertions of a known completion, and runs are reproducible.
 
 mod common;
-use common::{assert_non_obtuse, challenge};
+use common::{assert_non_obtuse, challenge, steps_session};
 
 use std::path::PathBuf;
 
@@ -11,7 +11,6 @@ use nonobtuse_cdt::Cdt;
 use nonobtuse_model::{Instance, parse_instance};
 use nonobtuse_solver::exhaustive::{Search, SmallOptions, insertion_lower_bound, solve_small};
 use nonobtuse_solver::internals::{cdt_from_solution, solution_from_cdt};
-use nonobtuse_solver::{Session, SolverOptions};
 
 fn fixture(name: &str) -> Instance {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -36,15 +35,7 @@ fn small_options() -> SmallOptions {
 
 /// The normal solver's best count from `seed` with `steps` steps.
 fn normal(instance: &Instance, seed: u64, steps: u64) -> usize {
-    let mut s = Session::new(
-        instance,
-        SolverOptions {
-            seed,
-            time_limit_ms: f64::INFINITY,
-            max_steps: Some(steps),
-        },
-    )
-    .unwrap();
+    let mut s = steps_session(instance, seed, steps);
     while !s.step_units(100).done {}
     s.best_solution().expect("non-obtuse").steiner.len()
 }
@@ -90,15 +81,7 @@ fn lower_bound_never_exceeds_a_known_completion() {
         "point-set_20_34a047f7",
     ] {
         let inst = challenge(uid);
-        let mut s = Session::new(
-            &inst,
-            SolverOptions {
-                seed: 3,
-                time_limit_ms: f64::INFINITY,
-                max_steps: Some(400),
-            },
-        )
-        .unwrap();
+        let mut s = steps_session(&inst, 3, 400);
         while !s.step_units(100).done {}
         let sol = s.best_solution().unwrap();
         let input = Cdt::new(inst.points.clone(), &inst.boundary, &inst.constraints).unwrap();
@@ -134,15 +117,7 @@ fn lower_bound_never_exceeds_a_known_completion() {
 #[test]
 fn complete_stays_within_its_budget_and_rolls_back_on_failure() {
     let inst = challenge("point-set_20_34a047f7");
-    let mut s = Session::new(
-        &inst,
-        SolverOptions {
-            seed: 1,
-            time_limit_ms: f64::INFINITY,
-            max_steps: Some(400),
-        },
-    )
-    .unwrap();
+    let mut s = steps_session(&inst, 1, 400);
     while !s.step_units(100).done {}
     let sol = s.best_solution().unwrap();
     let mut cdt = cdt_from_solution(&inst, &sol).unwrap();

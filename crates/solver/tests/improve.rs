@@ -3,7 +3,7 @@
 //! the independent verifier.
 
 mod common;
-use common::challenge;
+use common::{challenge, steps_session};
 
 use nonobtuse_cdt::Cdt;
 use nonobtuse_exact::Point;
@@ -11,19 +11,11 @@ use nonobtuse_model::{Instance, Solution};
 use nonobtuse_solver::internals::{
     Improver, MoveKind, MoveOutcome, cdt_from_solution, polish, solution_from_cdt,
 };
-use nonobtuse_solver::{Phase, Session, SolverOptions, WarmStartError};
+use nonobtuse_solver::{Phase, WarmStartError};
 
 /// The session's first non-obtuse state, as a solution.
 fn first_feasible(instance: &Instance, seed: u64) -> Solution {
-    let mut s = Session::new(
-        instance,
-        SolverOptions {
-            seed,
-            time_limit_ms: f64::INFINITY,
-            max_steps: Some(200_000),
-        },
-    )
-    .unwrap();
+    let mut s = steps_session(instance, seed, 200_000);
     loop {
         let p = s.step_units(1);
         if p.phase != Phase::Construct || p.done {

@@ -2,7 +2,7 @@
 //! Every solution is checked with the independent verifier.
 
 mod common;
-use common::{assert_non_obtuse, challenge};
+use common::{assert_non_obtuse, challenge, steps_session};
 
 use nonobtuse_model::{Instance, Solution, solution_to_json};
 use nonobtuse_solver::crossover::{CrossoverOptions, crossover};
@@ -21,15 +21,7 @@ impl Clock for Frozen {
 }
 
 fn session_solution(instance: &Instance, seed: u64, steps: u64) -> (Session, Solution) {
-    let mut s = Session::new(
-        instance,
-        SolverOptions {
-            seed,
-            time_limit_ms: f64::INFINITY,
-            max_steps: Some(steps),
-        },
-    )
-    .unwrap();
+    let mut s = steps_session(instance, seed, steps);
     while !s.step_units(50).done {}
     let sol = s.best_solution().unwrap();
     (s, sol)

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use nonobtuse_model::{Instance, Solution, parse_instance};
+use nonobtuse_solver::{Session, SolverOptions};
 
 /// A challenge instance copied into `tests/fixtures/challenge` (repository root).
 pub fn challenge(uid: &str) -> Instance {
@@ -30,4 +31,18 @@ pub fn assert_non_obtuse(instance: &Instance, sol: &Solution) {
             .collect::<Vec<_>>()
     );
     assert_eq!(report.steiner_points, sol.steiner.len());
+}
+
+/// A session of `instance` from `seed` that ends after `steps` steps (no time limit, so the
+/// run is deterministic).
+pub fn steps_session(instance: &Instance, seed: u64, steps: u64) -> Session {
+    Session::new(
+        instance,
+        SolverOptions {
+            seed,
+            time_limit_ms: f64::INFINITY,
+            max_steps: Some(steps),
+        },
+    )
+    .unwrap()
 }
