@@ -58,31 +58,25 @@ if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.j
   fi
 fi
 
-# --- Chromium for the e2e tests -------------------------------------------------------------
+# --- Debian packages: Chromium for the e2e tests, GNU parallel for the cluster recipe test --------
+# apt_install PACKAGE WHAT: installs PACKAGE with apt-get (sudo -n when not root), or warns.
+apt_install() {
+  if command -v apt-get >/dev/null 2>&1; then
+    local sudo=""
+    if [ "$(id -u)" != "0" ]; then sudo="sudo -n"; fi
+    log "apt-get install $1 ($2)"
+    export DEBIAN_FRONTEND=noninteractive
+    $sudo apt-get update -qq </dev/null >/dev/null
+    $sudo apt-get install -y -qq "$1" </dev/null >/dev/null
+  else
+    log "warning: $1 missing and no apt-get; $2 will fail"
+  fi
+}
 chromium_path="${CHROMIUM_PATH:-/usr/bin/chromium}"
 if [ "${NONOBTUSE_SKIP_CHROMIUM:-0}" != "1" ] && [ ! -x "$chromium_path" ]; then
-  if command -v apt-get >/dev/null 2>&1; then
-    sudo=""
-    if [ "$(id -u)" != "0" ]; then sudo="sudo -n"; fi
-    log "apt-get install chromium (~25 s)"
-    export DEBIAN_FRONTEND=noninteractive
-    $sudo apt-get update -qq </dev/null >/dev/null
-    $sudo apt-get install -y -qq chromium </dev/null >/dev/null
-  else
-    log "warning: $chromium_path missing and no apt-get; e2e tests will fail"
-  fi
+  apt_install chromium "the e2e tests"
 fi
-# --- GNU parallel for the cluster recipe test (bench/parallel-solve.sh) ----------------------
 if [ "${NONOBTUSE_SKIP_PARALLEL:-0}" != "1" ] && ! command -v parallel >/dev/null 2>&1; then
-  if command -v apt-get >/dev/null 2>&1; then
-    sudo=""
-    if [ "$(id -u)" != "0" ]; then sudo="sudo -n"; fi
-    log "apt-get install parallel (GNU parallel)"
-    export DEBIAN_FRONTEND=noninteractive
-    $sudo apt-get update -qq </dev/null >/dev/null
-    $sudo apt-get install -y -qq parallel </dev/null >/dev/null
-  else
-    log "warning: GNU parallel missing and no apt-get; the parallel recipe test will fail"
-  fi
+  apt_install parallel "the GNU parallel recipe test"
 fi
 log "ok"
