@@ -93,11 +93,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             };
             let r = verify(inst, &sol);
             if !r.valid {
-                let first = r
-                    .errors
-                    .first()
-                    .map(|e| e.message.clone())
-                    .unwrap_or_default();
+                let first = r.first_error();
                 eprintln!("error: {source}: does not verify: {first}");
                 failed = true;
                 continue;

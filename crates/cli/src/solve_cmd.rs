@@ -270,10 +270,7 @@ fn describe_start(instance: &Instance, source: &str, start: &Solution) {
     } else {
         format!(
             "does not verify ({}); its Steiner points are reused, its edges rebuilt",
-            r.errors
-                .first()
-                .map(|e| e.message.clone())
-                .unwrap_or_default()
+            r.first_error()
         )
     };
     eprintln!(
@@ -500,11 +497,7 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         };
         let r = &solved.report;
         if !r.valid {
-            let first = r
-                .errors
-                .first()
-                .map(|e| e.message.clone())
-                .unwrap_or_default();
+            let first = r.first_error();
             println!(
                 "{uid} FAIL solution did not verify ({} issues; first: {first}); not written",
                 r.errors.len()

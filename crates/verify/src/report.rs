@@ -28,6 +28,11 @@ impl Report {
         self.valid && self.obtuse_triangles == 0
     }
 
+    /// The first problem's message, or "" for a valid report (one-line summaries).
+    pub fn first_error(&self) -> &str {
+        self.errors.first().map_or("", |e| e.message.as_str())
+    }
+
     /// Issues of one kind (convenient in tests and summaries).
     pub fn errors_of(&self, kind: IssueKind) -> impl Iterator<Item = &Issue> {
         self.errors.iter().filter(move |e| e.kind == kind)
