@@ -12,9 +12,9 @@ use nonobtuse_model::Instance;
 use nonobtuse_solver::HistoryPoint;
 
 use crate::input::load_instances;
-use crate::interrupt;
+use crate::interrupt::{self, ClockKind};
 use crate::output::{Writer, show};
-use crate::solve_cmd::{SolveConfig, solve_one};
+use crate::solve_cmd::{SolveConfig, check_clock, solve_one};
 
 /// Arguments of `nonobtuse bench`.
 #[derive(clap::Args)]
@@ -72,6 +72,11 @@ pub struct Args {
     /// Also write each verified solution into this folder (named as by `solve`).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// What --time counts: `wall` (elapsed time) or `cpu` (CPU time of each instance's
+    /// solving thread, so runs on a loaded machine compare with runs on a quiet one; needs
+    /// --seeds 1). The time columns then show CPU seconds.
+    #[arg(long, value_enum, default_value_t = ClockKind::Wall)]
+    clock: ClockKind,
 }
 
 /// The repository root as built (`crates/cli/../..`), used to find the shared data by
@@ -360,8 +365,10 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         jobs: args.seeds,
         exchange_s: args.exchange,
         crossover: !args.no_crossover,
+        clock: args.clock,
         ..SolveConfig::timed(args.time, args.seed)
     };
+    check_clock(config.clock, config.jobs)?;
     let mut paths = args.inputs.clone();
     if let Some(set) = &args.set {
         let dir = args

@@ -13,6 +13,7 @@ use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
+use cpu_time::ThreadTime;
 use nonobtuse_solver::Clock;
 use signal_hook::consts::{SIGINT, SIGTERM};
 
@@ -70,17 +71,85 @@ pub(crate) fn exit_status(signal: &str) -> u8 {
     }
 }
 
-/// Wall-clock time that jumps to +∞ once a signal has arrived (see the module docs).
+/// What a budget counts: wall-clock time, or the CPU time of the thread that solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ClockKind {
+    /// Elapsed real time (the default).
+    Wall,
+    /// CPU time of the solving thread: on a loaded or shared machine a run then does the work
+    /// it would do on a quiet core, so benchmarks can be compared across loads.
+    Cpu,
+}
+
+impl ClockKind {
+    /// The name written to a solution's `meta.clock`.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            ClockKind::Wall => "wall",
+            ClockKind::Cpu => "cpu",
+        }
+    }
+}
+
+/// A clock that reads +∞ once a signal has arrived (see the module docs), and can still tell
+/// the real elapsed time.
+pub(crate) trait StopClock: Clock {
+    /// Real elapsed milliseconds, whatever the signals.
+    fn real_ms(&self) -> f64;
+}
+
+/// Wall-clock [`StopClock`]; shareable between a portfolio's threads.
 pub(crate) struct InterruptClock(Instant);
 
 impl InterruptClock {
     pub(crate) fn start() -> InterruptClock {
         InterruptClock(Instant::now())
     }
+}
 
-    /// Real elapsed milliseconds, whatever the signals.
-    pub(crate) fn real_ms(&self) -> f64 {
+impl StopClock for InterruptClock {
+    fn real_ms(&self) -> f64 {
         self.0.elapsed().as_secs_f64() * 1000.0
+    }
+}
+
+/// CPU time of the thread that made it ([`ClockKind::Cpu`]); `ThreadTime` is not `Sync`,
+/// so only that thread can read it.
+pub(crate) struct ThreadCpuClock(ThreadTime);
+
+impl ThreadCpuClock {
+    pub(crate) fn start() -> ThreadCpuClock {
+        ThreadCpuClock(ThreadTime::now())
+    }
+}
+
+impl StopClock for ThreadCpuClock {
+    fn real_ms(&self) -> f64 {
+        self.0.elapsed().as_secs_f64() * 1000.0
+    }
+}
+
+impl Clock for ThreadCpuClock {
+    fn now_ms(&self) -> f64 {
+        if received().is_some() {
+            f64::INFINITY
+        } else {
+            self.real_ms()
+        }
+    }
+}
+
+impl Clock for Box<dyn StopClock> {
+    fn now_ms(&self) -> f64 {
+        (**self).now_ms()
+    }
+}
+
+/// A fresh clock of `kind`.
+pub(crate) fn start_clock(kind: ClockKind) -> Box<dyn StopClock> {
+    match kind {
+        ClockKind::Wall => Box::new(InterruptClock::start()),
+        ClockKind::Cpu => Box::new(ThreadCpuClock::start()),
     }
 }
 

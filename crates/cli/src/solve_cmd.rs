@@ -10,7 +10,7 @@ use nonobtuse_solver::{HistoryPoint, Session, SolverOptions};
 use nonobtuse_verify::{Report, verify};
 
 use crate::input::{Loaded, load_instances, load_solutions};
-use crate::interrupt::{self, InterruptClock};
+use crate::interrupt::{self, ClockKind, InterruptClock};
 use crate::output::{Writer, show, write_atomic};
 
 /// Exit code when every instance was solved validly but some solutions still have obtuse
@@ -84,6 +84,10 @@ pub struct Args {
     /// once; output always goes to a folder.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
+    /// What --time counts: `wall` (elapsed time) or `cpu` (CPU time of the solving thread,
+    /// for comparable runs on a loaded machine; needs --jobs 1). Recorded as `meta.clock`.
+    #[arg(long, value_enum, default_value_t = ClockKind::Wall)]
+    clock: ClockKind,
 }
 
 /// How to solve one instance.
@@ -103,6 +107,8 @@ pub(crate) struct SolveConfig {
     pub exchange_s: f64,
     /// Disk crossover at exchanges.
     pub crossover: bool,
+    /// What the time budget counts (CPU time only for one search).
+    pub clock: ClockKind,
 }
 
 impl SolveConfig {
@@ -116,12 +122,24 @@ impl SolveConfig {
             exchange_steps: 500,
             exchange_s: 1.0,
             crossover: true,
+            clock: ClockKind::Wall,
         }
     }
 
     fn time_limit_ms(&self) -> f64 {
         self.time_s.map_or(f64::INFINITY, |t| t * 1000.0)
     }
+}
+
+/// A CPU clock is per thread, and a portfolio's searches run on several threads.
+pub(crate) fn check_clock(clock: ClockKind, searches: usize) -> Result<(), String> {
+    if clock == ClockKind::Cpu && searches > 1 {
+        return Err(format!(
+            "--clock cpu counts one thread's CPU time and needs one search per instance; \
+             got {searches} searches (use --clock wall with several searches)"
+        ));
+    }
+    Ok(())
 }
 
 /// The result of solving one instance: the best solution, its verification report, and the
@@ -141,7 +159,7 @@ pub(crate) fn solve_one(
     start: Option<&Solution>,
 ) -> Result<Solved, String> {
     // Stops at the first SIGINT/SIGTERM with the best state so far (see `interrupt`).
-    let clock = InterruptClock::start();
+    let clock = interrupt::start_clock(config.clock);
     let (mut solution, history, first, elapsed) = if config.jobs <= 1 {
         let options = SolverOptions {
             seed: config.seed,
@@ -197,9 +215,11 @@ pub(crate) fn solve_one(
         };
         let mut portfolio = Portfolio::new(instance, options, start).map_err(|e| e.to_string())?;
         // The clock reads +∞ after a signal; the explicit stop also ends a crossover or a
-        // step-capped round that began before it.
+        // step-capped round that began before it. Wall time: its threads share one clock
+        // (`check_clock` refuses a CPU clock here).
+        let wall = InterruptClock::start();
         let solution = portfolio
-            .run(&clock, &|| interrupt::received().is_some())
+            .run(&wall, &|| interrupt::received().is_some())
             .ok_or_else(|| "the solver produced no solution".to_string())?;
         let history = portfolio.history();
         let first = history.first().map(|h| h.elapsed_ms);
@@ -214,6 +234,11 @@ pub(crate) fn solve_one(
     }
     let first = first.map(finite);
     let elapsed = finite(elapsed);
+    if config.clock == ClockKind::Cpu {
+        solution
+            .meta
+            .insert("clock".into(), serde_json::Value::from(config.clock.name()));
+    }
     if let Some(signal) = interrupt::received() {
         solution
             .meta
@@ -384,7 +409,9 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
         exchange_steps: args.exchange_steps.max(1),
         exchange_s: args.exchange,
         crossover: !args.no_crossover,
+        clock: args.clock,
     };
+    check_clock(config.clock, config.jobs)?;
     let starts = match &args.from {
         None => None,
         Some(p) => match load_starts(p) {

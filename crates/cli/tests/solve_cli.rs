@@ -205,3 +205,47 @@ fn portfolio_with_a_step_budget_gives_identical_files() {
             .starts_with("nonobtuse ")
     );
 }
+
+/// `--clock cpu` budgets the solving thread's CPU time: the run ends within its budget with a
+/// verified file whose meta says which clock counted; a portfolio (several threads) is refused
+/// before anything is solved, saying why.
+#[test]
+fn cpu_clock_runs_are_recorded_and_portfolios_are_refused() {
+    let dir = temp_dir("cpu-clock");
+    let inst = challenge("point-set_10_d009159f");
+    let out_file = dir.join("cpu.solution.json");
+    let out = nonobtuse(&[
+        "solve",
+        s(&inst),
+        "-o",
+        s(&out_file),
+        "--time",
+        "0.3",
+        "--clock",
+        "cpu",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_verifies(&inst, &out_file);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    assert_eq!(v["meta"]["clock"], "cpu", "{}", v["meta"]);
+    assert_eq!(v["meta"]["time_limit_ms"], 300.0, "{}", v["meta"]);
+
+    let refused = dir.join("refused.solution.json");
+    let out = nonobtuse(&[
+        "solve",
+        s(&inst),
+        "-o",
+        s(&refused),
+        "--time",
+        "0.3",
+        "--clock",
+        "cpu",
+        "--jobs",
+        "2",
+    ]);
+    no_panic(&out);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("--clock cpu"), "{}", text(&out.stderr));
+    assert!(!refused.exists());
+}
