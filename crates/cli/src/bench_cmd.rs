@@ -66,7 +66,7 @@ pub struct Args {
     no_crossover: bool,
     /// Write the anytime curve (every improvement of the best count) as CSV
     /// `instance_uid,elapsed_ms,steps,best_steiner`, and print the summed best counts at
-    /// fixed fractions of the time budget.
+    /// 1, 2, 5, 10, 20, 30, 60 s … within the budget, and at the budget.
     #[arg(long, value_name = "FILE")]
     curve: Option<PathBuf>,
     /// Also write each verified solution into this folder (named as by `solve`).
@@ -297,6 +297,21 @@ fn best_at(row: &Row, ms: f64) -> Option<usize> {
         .map(|h| h.best_steiner)
 }
 
+/// Where the anytime table samples the curve: round times (1, 2, 5, 10, 20, 30, 60 s, …) within
+/// the budget, so runs of different budgets share rows, and the budget itself.
+fn curve_checkpoints_ms(time_s: f64) -> Vec<f64> {
+    const ROUND_S: [f64; 12] = [
+        1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 60.0, 120.0, 300.0, 600.0, 1800.0, 3600.0,
+    ];
+    let mut at: Vec<f64> = ROUND_S
+        .iter()
+        .filter(|&&t| t < time_s)
+        .map(|t| t * 1000.0)
+        .collect();
+    at.push(time_s * 1000.0);
+    at
+}
+
 fn write_curve(path: &Path, rows: &[Row], time_s: f64) -> Result<(), String> {
     let mut csv = String::from("instance_uid,elapsed_ms,steps,best_steiner\n");
     for r in rows {
@@ -314,8 +329,7 @@ fn write_curve(path: &Path, rows: &[Row], time_s: f64) -> Result<(), String> {
          score at t (0 for an instance not yet non-obtuse; instances without a best-known count \
          left out)"
     );
-    for f in [0.05, 0.1, 0.25, 0.5, 0.75, 1.0] {
-        let ms = f * time_s * 1000.0;
+    for ms in curve_checkpoints_ms(time_s) {
         let at: Vec<usize> = rows.iter().filter_map(|r| best_at(r, ms)).collect();
         let score: f64 = rows
             .iter()
@@ -539,5 +553,25 @@ mod tests {
         assert!((r.score().unwrap() - 0.5 * 0.97 * 0.97).abs() < 1e-12);
         r.ok = false;
         assert_eq!(r.score(), Some(0.0));
+    }
+
+    /// The issue's curve points (1, 5, 20, 60 s) are rows of a 60 s run; every row lies
+    /// within the budget, in order, and the budget itself is the last.
+    #[test]
+    fn curve_rows_are_round_times_within_the_budget() {
+        let s = |t: f64| -> Vec<f64> {
+            curve_checkpoints_ms(t)
+                .iter()
+                .map(|ms| ms / 1000.0)
+                .collect()
+        };
+        assert_eq!(s(60.0), vec![1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 60.0]);
+        assert_eq!(s(7.5), vec![1.0, 2.0, 5.0, 7.5]);
+        assert_eq!(s(0.5), vec![0.5]);
+        for t in [0.1, 1.0, 3.0, 45.0, 90.0, 5000.0] {
+            let v = s(t);
+            assert!(v.windows(2).all(|w| w[0] < w[1]), "{t}: {v:?}");
+            assert_eq!(*v.last().unwrap(), t);
+        }
     }
 }

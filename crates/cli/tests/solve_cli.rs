@@ -246,6 +246,10 @@ fn cpu_clock_runs_are_recorded_and_portfolios_are_refused() {
     ]);
     no_panic(&out);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
-    assert!(text(&out.stderr).contains("--clock cpu"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("--clock cpu"),
+        "{}",
+        text(&out.stderr)
+    );
     assert!(!refused.exists());
 }
