@@ -130,8 +130,50 @@ pub(crate) struct Solved {
     pub solution: Solution,
     pub report: Report,
     pub first_feasible_ms: Option<f64>,
+    /// Steps and solver CPU time to the first non-obtuse state (see [`FirstFeasible`]).
+    pub first: FirstFeasible,
     pub elapsed_ms: f64,
     pub history: Vec<HistoryPoint>,
+}
+
+/// What it took to reach the first non-obtuse state: deterministic steps, and the solving
+/// thread's CPU milliseconds (a single session only; Linux only). Wall time on a loaded
+/// machine says little; steps and CPU time do.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct FirstFeasible {
+    pub steps: Option<u64>,
+    pub cpu_ms: Option<f64>,
+}
+
+impl FirstFeasible {
+    /// From the anytime curve: its first point is the first non-obtuse state.
+    fn from_history(history: &[HistoryPoint], cpu_ms: Option<f64>) -> FirstFeasible {
+        FirstFeasible {
+            steps: history.first().map(|h| h.steps),
+            cpu_ms,
+        }
+    }
+
+    /// ` first_steps=K first_cpu=Xs ms_per_step=Y` for the result line (`-` where unknown).
+    fn log_fields(&self) -> String {
+        let steps = self.steps.map_or("-".into(), |k| k.to_string());
+        let cpu = self
+            .cpu_ms
+            .map_or("-".into(), |ms| format!("{:.2}s", ms / 1000.0));
+        let per_step = match (self.steps, self.cpu_ms) {
+            (Some(k), Some(ms)) if k > 0 => format!("{:.3}", ms / k as f64),
+            _ => "-".into(),
+        };
+        format!(" first_steps={steps} first_cpu={cpu} ms_per_step={per_step}")
+    }
+}
+
+/// CPU time of the calling thread in milliseconds (`/proc/thread-self/schedstat`, whose
+/// first field is nanoseconds on the CPU); `None` where there is no such file.
+fn thread_cpu_ms() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns / 1e6)
 }
 
 /// Solves one instance (from scratch, or from `start`) and verifies the best solution.
@@ -142,7 +184,7 @@ pub(crate) fn solve_one(
 ) -> Result<Solved, String> {
     // Stops at the first SIGINT/SIGTERM with the best state so far (see `interrupt`).
     let clock = InterruptClock::start();
-    let (mut solution, history, first, elapsed) = if config.jobs <= 1 {
+    let (mut solution, history, first, first_work, elapsed) = if config.jobs <= 1 {
         let options = SolverOptions {
             seed: config.seed,
             time_limit_ms: config.time_limit_ms(),
@@ -154,8 +196,20 @@ pub(crate) fn solve_one(
         }
         .map_err(|e| e.to_string())?;
         let mut told = false;
+        let cpu_start = thread_cpu_ms();
+        let mut first_cpu = None;
         loop {
-            let p = session.step(&clock, 250.0);
+            // One step per call until the first non-obtuse state, so that the CPU time read
+            // after it is that state's (slices only group steps: the run is the same).
+            let slice = if first_cpu.is_some() || cpu_start.is_none() {
+                250.0
+            } else {
+                0.0
+            };
+            let p = session.step(&clock, slice);
+            if first_cpu.is_none() && p.first_feasible_ms.is_some() {
+                first_cpu = Some(thread_cpu_ms().zip(cpu_start).map(|(b, a)| b - a));
+            }
             if !told && let Some(k) = p.best_steiner {
                 // Tells a watcher (or a test) that a signal from now on keeps a non-obtuse result.
                 eprintln!(
@@ -178,11 +232,19 @@ pub(crate) fn solve_one(
         let mut meta = session.run_meta();
         meta.jobs = Some(1);
         meta.write_to(&mut solution);
+        let first = FirstFeasible::from_history(session.history(), first_cpu.flatten());
+        if let Some(k) = first.steps {
+            // Deterministic (unlike the CPU time), so `--steps` runs still give equal files.
+            solution
+                .meta
+                .insert("first_non_obtuse_steps".into(), serde_json::Value::from(k));
+        }
         let p = session.progress();
         (
             solution,
             session.history().to_vec(),
             p.first_feasible_ms,
+            first,
             p.elapsed_ms,
         )
     } else {
@@ -203,7 +265,8 @@ pub(crate) fn solve_one(
             .ok_or_else(|| "the solver produced no solution".to_string())?;
         let history = portfolio.history();
         let first = history.first().map(|h| h.elapsed_ms);
-        (solution, history, first, clock.real_ms())
+        let work = FirstFeasible::from_history(&history, None);
+        (solution, history, first, work, clock.real_ms())
     };
     // After a signal the clock read +∞: put real times back.
     let real = clock.real_ms();
@@ -224,6 +287,7 @@ pub(crate) fn solve_one(
         solution,
         report,
         first_feasible_ms: first,
+        first: first_work,
         elapsed_ms: elapsed,
         history,
     })
@@ -532,8 +596,9 @@ pub fn run(args: Args) -> Result<ExitCode, String> {
             .map(|s| format!(" (stopped by {s})"))
             .unwrap_or_default();
         println!(
-            "{uid} {status} steiner={} first_non_obtuse={first} time={:.2}s -> {}{cut}",
+            "{uid} {status} steiner={} first_non_obtuse={first}{} time={:.2}s -> {}{cut}",
             r.steiner_points,
+            solved.first.log_fields(),
             solved.elapsed_ms / 1000.0,
             path.display()
         );
