@@ -69,6 +69,39 @@ pub(crate) fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
     }
 }
 
+/// [`gcd_u128`] on `u64`: on wasm32 every `u128` shift and compare is a multi-word sequence
+/// (and `u128` division a library call), so values that fit 64 bits take this one.
+pub(crate) fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// Integers of magnitude at most this convert to `f64` exactly (53-bit significand).
+const F64_EXACT: u64 = 1 << 53;
+
+/// `n / d` (reduced, `d > 0`) as `f64`, the same value `BigRational::to_f64` gives: for
+/// `|n|, d <= 2^53` that is the quotient of the two exact conversions (num-rational's own
+/// fast track, one correctly rounded division); otherwise `None`.
+fn approx_small(n: i64, d: i64) -> Option<f64> {
+    (n.unsigned_abs() <= F64_EXACT && d.unsigned_abs() <= F64_EXACT).then(|| n as f64 / d as f64)
+}
+
 /// `v` as an `i128` of magnitude below [`NORM_LIMIT`].
 fn norm_small(v: &BigInt) -> Option<i128> {
     v.to_i128().filter(|x| x.unsigned_abs() < NORM_LIMIT)
@@ -178,12 +211,62 @@ impl Point {
     /// [`Point::from_homogeneous`] for `w > 0` and magnitudes below [`NORM_LIMIT`]: the same
     /// reductions in machine integers, so the result is the same canonical point.
     fn from_homogeneous_small(x: i128, y: i128, w: i128) -> Point {
+        if let (Ok(x), Ok(y), Ok(w)) = (i64::try_from(x), i64::try_from(y), i64::try_from(w))
+            && x != i64::MIN
+            && y != i64::MIN
+        {
+            return Point::from_homogeneous_i64(x, y, w);
+        }
         let gx = gcd_u128(x.unsigned_abs(), w as u128) as i128;
         let gy = gcd_u128(y.unsigned_abs(), w as u128) as i128;
         let rx = BigRational::new_raw(big(x / gx), big(w / gx));
         let ry = BigRational::new_raw(big(y / gy), big(w / gy));
         let g = gcd_u128(gx as u128, gy as u128) as i128;
         Point::from_parts(rx, ry, big(x / g), big(y / g), big(w / g))
+    }
+
+    /// [`Point::from_homogeneous_small`] for entries that fit `i64` (`|x|, |y| < 2^63`,
+    /// `0 < w < 2^63`): the same reductions in 64-bit integers, so the same canonical point.
+    fn from_homogeneous_i64(x: i64, y: i64, w: i64) -> Point {
+        let gx = gcd_u64(x.unsigned_abs(), w as u64) as i64;
+        let gy = gcd_u64(y.unsigned_abs(), w as u64) as i64;
+        let (rxn, rxd, ryn, ryd) = (x / gx, w / gx, y / gy, w / gy);
+        let g = gcd_u64(gx as u64, gy as u64) as i64;
+        let (hx, hy, hw) = (x / g, y / g, w / g);
+        let rx = BigRational::new_raw(rxn.into(), rxd.into());
+        let ry = BigRational::new_raw(ryn.into(), ryd.into());
+        match (approx_small(rxn, rxd), approx_small(ryn, ryd)) {
+            (Some(fx), Some(fy)) => Point::from_parts_i64(rx, ry, [hx, hy, hw], [fx, fy]),
+            _ => Point::from_parts(rx, ry, hx.into(), hy.into(), hw.into()),
+        }
+    }
+
+    /// [`Point::from_parts`] for a canonical form in `i64` whose coordinates converted to
+    /// `approx` exactly as [`approx_of`] would (see [`approx_small`]): the same caches,
+    /// without the big-integer round trips.
+    fn from_parts_i64(
+        x: BigRational,
+        y: BigRational,
+        [hx, hy, hw]: [i64; 3],
+        approx: [f64; 2],
+    ) -> Point {
+        let small =
+            (hw == 1 && hx.abs() < SMALL_LIMIT && hy.abs() < SMALL_LIMIT).then_some([hx, hy]);
+        let hsmall = (hx.abs() < HSMALL_LIMIT && hy.abs() < HSMALL_LIMIT && hw < HSMALL_LIMIT)
+            .then_some([hx, hy, hw]);
+        // |coordinates| <= 2^53 with denominators <= 2^53: a nonzero value lies in
+        // [2^-53, 2^53], inside the (1e-250, 1e250) range `approx_of` accepts.
+        Point {
+            x,
+            y,
+            hx: hx.into(),
+            hy: hy.into(),
+            hw: hw.into(),
+            approx,
+            filter_ok: true,
+            small,
+            hsmall,
+        }
     }
 
     /// The homogeneous form `(X, Y, W)`: `x = X / W`, `y = Y / W`, `W > 0`, gcd 1.

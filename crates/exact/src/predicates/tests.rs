@@ -293,6 +293,17 @@ mod properties {
         ]
     }
 
+    /// Every field of two points agrees, caches included (f64 images bit for bit).
+    fn same_caches(a: &Point, b: &Point) -> bool {
+        a.x() == b.x()
+            && a.y() == b.y()
+            && a.homogeneous() == b.homogeneous()
+            && a.approx.map(f64::to_bits) == b.approx.map(f64::to_bits)
+            && a.filter_ok == b.filter_ok
+            && a.small == b.small
+            && a.hsmall == b.hsmall
+    }
+
     fn exact_sign(v: &BigRational) -> i8 {
         if v.is_positive() {
             1
@@ -333,6 +344,20 @@ mod properties {
             let (hx, hy, hw) = p.homogeneous();
             prop_assert!(hw.is_positive());
             prop_assert!(num_integer::Integer::gcd(&num_integer::Integer::gcd(hx, hy), hw) == BigInt::from(1));
+            prop_assert!(same_caches(&p, &r));
+        }
+
+        #[test]
+        fn short_homogeneous_points_have_the_caches_of_the_rationals(x in -(1i64 << 55)..(1i64 << 55), y in -(1i64 << 55)..(1i64 << 55), w in -(1i64 << 55)..(1i64 << 55), small in 0u32..3) {
+            // Around the i64 path's limits: entries below 2^31 (hsmall), below 2^53 (the
+            // f64 shortcut) and beyond it; every cache must be what `Point::new` computes.
+            prop_assume!(w != 0);
+            let cut = [31, 53, 55][small as usize];
+            let m = |v: i64| v % (1i64 << cut);
+            let (x, y, w) = (m(x), m(y), if m(w) == 0 { 1 } else { m(w) });
+            let p = Point::from_homogeneous(x.into(), y.into(), w.into()).expect("w != 0");
+            let r = Point::new(BigRational::new(x.into(), w.into()), BigRational::new(y.into(), w.into()));
+            prop_assert!(same_caches(&p, &r));
         }
 
         #[test]
