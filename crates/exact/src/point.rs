@@ -34,7 +34,16 @@ pub struct Point {
     /// `(X, Y, W)` when each is below [`HSMALL_LIMIT`] in magnitude: rational points with
     /// short coordinates (most Steiner points) then take machine-integer exact stages.
     pub(crate) hsmall: Option<[i64; 3]>,
+    /// `(X, Y, W)` when each is below [`HMID_LIMIT`] in magnitude (a superset of `hsmall`):
+    /// the dot-product sign and the order then take exact `i128` differences instead of big
+    /// integers.
+    pub(crate) hmid: Option<[i64; 3]>,
 }
+
+/// Homogeneous coordinates below this magnitude take the `i128` stages of [`Point`]'s order
+/// and of the dot-product sign: a product of two is below 2^124, a difference of two such
+/// products below 2^125.
+pub(crate) const HMID_LIMIT: i64 = 1 << 62;
 
 /// Homogeneous coordinates below this magnitude take the `i64`/`i128` exact stages: a
 /// product of two is below 2^62, a 2×2 minor below 2^63, and a product of two minors (or of
@@ -157,13 +166,14 @@ impl Point {
         } else {
             None
         };
-        let hsmall = match (hx.to_i64(), hy.to_i64(), hw.to_i64()) {
-            (Some(a), Some(b), Some(c))
-                if a.abs() < HSMALL_LIMIT && b.abs() < HSMALL_LIMIT && c < HSMALL_LIMIT =>
-            {
-                Some([a, b, c])
+        let below = |h: [i64; 3], limit: i64| {
+            (h[0].abs() < limit && h[1].abs() < limit && h[2] < limit).then_some(h)
+        };
+        let (hsmall, hmid) = match (hx.to_i64(), hy.to_i64(), hw.to_i64()) {
+            (Some(a), Some(b), Some(c)) => {
+                (below([a, b, c], HSMALL_LIMIT), below([a, b, c], HMID_LIMIT))
             }
-            _ => None,
+            _ => (None, None),
         };
         Point {
             x,
@@ -175,6 +185,7 @@ impl Point {
             filter_ok: okx && oky,
             small,
             hsmall,
+            hmid,
         }
     }
 
@@ -252,8 +263,9 @@ impl Point {
     ) -> Point {
         let small =
             (hw == 1 && hx.abs() < SMALL_LIMIT && hy.abs() < SMALL_LIMIT).then_some([hx, hy]);
-        let hsmall = (hx.abs() < HSMALL_LIMIT && hy.abs() < HSMALL_LIMIT && hw < HSMALL_LIMIT)
-            .then_some([hx, hy, hw]);
+        let below = |limit: i64| {
+            (hx.abs() < limit && hy.abs() < limit && hw < limit).then_some([hx, hy, hw])
+        };
         // |coordinates| <= 2^53 with denominators <= 2^53: a nonzero value lies in
         // [2^-53, 2^53], inside the (1e-250, 1e250) range `approx_of` accepts.
         Point {
@@ -265,7 +277,8 @@ impl Point {
             approx,
             filter_ok: true,
             small,
-            hsmall,
+            hsmall: below(HSMALL_LIMIT),
+            hmid: below(HMID_LIMIT),
         }
     }
 
@@ -466,6 +479,13 @@ impl Ord for Point {
             return (ax * bw)
                 .cmp(&(bx * aw))
                 .then_with(|| (ay * bw).cmp(&(by * aw)));
+        }
+        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (self.hmid, other.hmid) {
+            // Products of two entries below 2^62 fit i128.
+            let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
+            return m(ax, bw)
+                .cmp(&m(bx, aw))
+                .then_with(|| m(ay, bw).cmp(&m(by, aw)));
         }
         if self.hw == other.hw {
             return self.hx.cmp(&other.hx).then_with(|| self.hy.cmp(&other.hy));

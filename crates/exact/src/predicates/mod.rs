@@ -5,7 +5,9 @@
 //!    error bound (coordinates carry a relative error of at most 2^-53 from rounding, and
 //!    every operation adds one more rounding; the constants below over-approximate both);
 //! 2. `i128` when every point is a small integer, or (orient, angle) when every point's
-//!    homogeneous form has entries below 2^31 (short rationals, most Steiner points);
+//!    homogeneous form has entries below 2^31 (short rationals, most Steiner points); the
+//!    angle (dot-product sign) also for entries below 2^62: exact `i128` differences, a float
+//!    filter on them, 256-bit products for what it cannot decide;
 //! 3. big integers on the homogeneous form (`x = X/W`, `y = Y/W`, `W > 0`).
 
 use num_bigint::BigInt;
@@ -127,6 +129,49 @@ fn det3_small(m: [[i64; 3]; 3]) -> i128 {
     minor(0, 1, 2) - minor(1, 0, 2) + minor(2, 0, 1)
 }
 
+/// `a · b` as the 256-bit `(high, low)` pair, from four 64×64-bit products.
+fn mul_wide(a: u128, b: u128) -> (u128, u128) {
+    const LOW: u128 = u64::MAX as u128;
+    let (a1, a0) = (a >> 64, a & LOW);
+    let (b1, b0) = (b >> 64, b & LOW);
+    // a·b = hh·2^128 + (lh + hl)·2^64 + ll; a carry out of lh + hl is worth 2^192.
+    let (ll, lh, hl, hh) = (a0 * b0, a0 * b1, a1 * b0, a1 * b1);
+    let (mid, carry_mid) = lh.overflowing_add(hl);
+    let (lo, carry_lo) = ll.overflowing_add(mid << 64);
+    let hi = hh + (mid >> 64) + (u128::from(carry_mid) << 64) + u128::from(carry_lo);
+    (hi, lo)
+}
+
+/// Sign of `p·q + r·s` for `|p|, |q|, |r|, |s| < 2^126`, exactly.
+///
+/// Filter: each `i128 → f64` conversion has relative error at most u = 2^-53, and the two
+/// products and the sum add one rounding each, so the float value differs from the exact one
+/// by at most ((1+u)^4 − 1)/((1−u)^4) · M < 5u·M, where M is the float sum of the two
+/// products' magnitudes (no overflow: |products| < 2^252; no underflow: integers). The
+/// threshold 4·EPS·M = 8u·M covers that; below it (exact zeros: right angles) the products
+/// are compared as 256-bit magnitudes.
+fn sum_of_products_sign(p: i128, q: i128, r: i128, s: i128) -> i8 {
+    let (fp, fr) = ((p as f64) * (q as f64), (r as f64) * (s as f64));
+    if let Some(sign) = sign_f64(fp + fr, 4.0 * EPS * (fp.abs() + fr.abs())) {
+        return sign;
+    }
+    let (s1, s2) = (p.signum() * q.signum(), r.signum() * s.signum());
+    if s1 == 0 || s1 == s2 {
+        return s2 as i8;
+    }
+    if s2 == 0 {
+        return s1 as i8;
+    }
+    // Opposite signs: the larger magnitude wins.
+    let m1 = mul_wide(p.unsigned_abs(), q.unsigned_abs());
+    let m2 = mul_wide(r.unsigned_abs(), s.unsigned_abs());
+    match m1.cmp(&m2) {
+        std::cmp::Ordering::Greater => s1 as i8,
+        std::cmp::Ordering::Less => s2 as i8,
+        std::cmp::Ordering::Equal => 0,
+    }
+}
+
 /// Sign of the cross product (b − a) × (c − a).
 fn orient_sign(a: &Point, b: &Point, c: &Point) -> i8 {
     if a.filter_ok && b.filter_ok && c.filter_ok {
@@ -192,6 +237,13 @@ fn dot_sign(a: &Point, b: &Point, c: &Point) -> i8 {
         let (ux, uy) = (ax * bw - bx * aw, ay * bw - by * aw);
         let (vx, vy) = (cx * bw - bx * cw, cy * bw - by * cw);
         return sign_i128(ux as i128 * vx as i128 + uy as i128 * vy as i128);
+    }
+    if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) = (a.hmid, b.hmid, c.hmid) {
+        // Entries below 2^62: each difference of products is below 2^125, exact in i128.
+        let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
+        let (ux, uy) = (m(ax, bw) - m(bx, aw), m(ay, bw) - m(by, aw));
+        let (vx, vy) = (m(cx, bw) - m(bx, cw), m(cy, bw) - m(by, cw));
+        return sum_of_products_sign(ux, vx, uy, vy);
     }
     let ux = &a.hx * &b.hw - &b.hx * &a.hw;
     let uy = &a.hy * &b.hw - &b.hy * &a.hw;

@@ -302,6 +302,7 @@ mod properties {
             && a.filter_ok == b.filter_ok
             && a.small == b.small
             && a.hsmall == b.hsmall
+            && a.hmid == b.hmid
     }
 
     fn exact_sign(v: &BigRational) -> i8 {
@@ -314,7 +315,66 @@ mod properties {
         }
     }
 
+    /// A point `(X/W, Y/W)`; with entries below 2^62 it takes the `i128` stages.
+    fn hpoint(x: i64, y: i64, w: i64) -> Point {
+        Point::from_homogeneous(x.into(), y.into(), w.into()).expect("w != 0")
+    }
+
+    fn big_sum_of_products_sign(p: i128, q: i128, r: i128, s: i128) -> i8 {
+        let v = BigInt::from(p) * BigInt::from(q) + BigInt::from(r) * BigInt::from(s);
+        exact_sign(&BigRational::from_integer(v))
+    }
+
+    /// Entries of up to 61 bits: the `hmid` range beyond `hsmall`.
+    fn mid() -> impl Strategy<Value = i64> {
+        prop_oneof![
+            -(1i64 << 61)..(1i64 << 61),
+            -(1i64 << 33)..(1i64 << 33),
+            -4i64..4
+        ]
+    }
+
     proptest! {
+        #[test]
+        fn wide_products_match_big_integers(a in any::<u128>(), b in any::<u128>()) {
+            let (hi, lo) = mul_wide(a, b);
+            let wide = (BigInt::from(hi) << 128u32) + BigInt::from(lo);
+            prop_assert_eq!(wide, BigInt::from(a) * BigInt::from(b));
+        }
+
+        #[test]
+        fn sum_of_products_sign_is_exact(p in any::<i128>(), q in any::<i128>(), r in any::<i128>(), s in any::<i128>(), shift in 2u32..100, cancel in 0u8..3) {
+            // Below 2^126, with exact cancellations (r·s = −p·q) and near ones (±1).
+            let cut = |v: i128| v >> shift.max(2);
+            let (p, q) = (cut(p), cut(q));
+            let (r, s) = match cancel {
+                0 => (cut(r), cut(s)),
+                1 => (-q, p),
+                _ => (-q, p.saturating_add(if s & 1 == 0 { 1 } else { -1 }) >> 1 << 1),
+            };
+            prop_assert_eq!(sum_of_products_sign(p, q, r, s), big_sum_of_products_sign(p, q, r, s));
+        }
+
+        #[test]
+        fn mid_range_dot_and_order_are_exact(bx in mid(), by in mid(), w in 1i64..(1i64 << 61), dx in mid(), dy in mid(), k in -3i64..4, nudge in -1i64..=1, wa in 1i64..4) {
+            // a − b = (dx, dy)/w and c − b = k·(−dy, dx)/w: an exact right angle at b (then
+            // nudged by 1/w), with entries up to 2^62 so that the i128 stage decides.
+            let lim = 1i64 << 62;
+            let (ax, ay) = (bx / 2 + dx / 4, by / 2 + dy / 4);
+            let (bx, by) = (bx / 2, by / 2);
+            let (cx, cy) = (bx - k * (dy / 4) + nudge, by + k * (dx / 4));
+            prop_assume!([ax, ay, cx, cy].iter().all(|v| v.abs() < lim));
+            let a = hpoint(ax * wa, ay * wa, w * wa);
+            let b = hpoint(bx, by, w);
+            let c = hpoint(cx, cy, w);
+            prop_assert_eq!(dot_sign(&a, &b, &c), slow_dot(&a, &b, &c));
+            prop_assert_eq!(dot_sign(&c, &b, &a), slow_dot(&c, &b, &a));
+            prop_assert_eq!(dot_sign(&b, &a, &c), slow_dot(&b, &a, &c));
+            let expected = a.x().cmp(c.x()).then_with(|| a.y().cmp(c.y()));
+            prop_assert_eq!(a.cmp(&c), expected);
+            prop_assert_eq!(b.cmp(&b.clone()), std::cmp::Ordering::Equal);
+        }
+
         #[test]
         fn point_equality_and_order_match_the_coordinates(ax in any_rat(), ay in any_rat(), bx in any_rat(), by in any_rat(), same_x: bool) {
             // `Eq`/`Ord` decide on the canonical homogeneous form; they must agree with
