@@ -33,7 +33,8 @@ if [ "$opt" != "0" ]; then
   # npm binaryen 132 (package.json devDependency); Debian's 108 breaks the externref table at run time.
   wasm_opt="node_modules/.bin/wasm-opt"
   if [ -x "$wasm_opt" ]; then
-    "$wasm_opt" -O3 \
+    # -g keeps the function names (readable stack traces in crash reports, profiles).
+    "$wasm_opt" -O3 -g \
       --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
       --enable-reference-types --enable-multivalue --enable-mutable-globals \
       "$out_dir/nonobtuse_wasm_bg.wasm" -o "$out_dir/nonobtuse_wasm_bg.wasm"
