@@ -163,6 +163,10 @@ fn empty_cdt(points: Vec<Point>) -> Cdt {
         journal: Vec::new(),
         depth: 0,
         stack: Vec::new(),
+        obt_list: Vec::new(),
+        obt_pos: Vec::new(),
+        generation: crate::fresh_generation(),
+        changed: Some(Vec::new()),
     }
 }
 
@@ -659,6 +663,7 @@ fn finish(mut cdt: Cdt, pieces: &Pieces) -> Result<Cdt, CdtError> {
         }
         cdt.tris[t] = tri;
     }
+    cdt.rebuild_obtuse_index();
     if !cdt.tris.iter().any(|t| t.region()) {
         return Err(CdtError::EmptyRegion);
     }

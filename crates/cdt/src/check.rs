@@ -89,6 +89,19 @@ impl Cdt {
                 self.obtuse, obtuse
             ));
         }
+        if self.obt_list.len() != obtuse {
+            return Err(format!(
+                "obtuse set has {} triangles but there are {obtuse}",
+                self.obt_list.len()
+            ));
+        }
+        for (i, &t) in self.obt_list.iter().enumerate() {
+            let tri = self.tris.get(t as usize);
+            if !tri.is_some_and(|x| x.counts()) || self.obt_pos.get(t as usize) != Some(&(i as u32))
+            {
+                return Err(format!("obtuse set entry {i} (triangle {t}) is stale"));
+            }
+        }
         let mut steiner = 0;
         for (v, &t) in self.vtri.iter().enumerate() {
             if t == NONE {

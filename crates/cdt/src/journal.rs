@@ -56,8 +56,15 @@ impl Cdt {
         );
         while self.journal.len() > c.mark {
             match self.journal.pop().expect("journal entry") {
-                Undo::Tri(t, old) => self.tris[t as usize] = old,
+                Undo::Tri(t, old) => {
+                    let now = self.tris[t as usize].counts();
+                    self.index_obtuse(t, now, old.counts());
+                    self.tris[t as usize] = old;
+                }
                 Undo::TriPush => {
+                    let t = self.tris.len() as u32 - 1;
+                    let now = self.tris[t as usize].counts();
+                    self.index_obtuse(t, now, false);
                     self.tris.pop();
                 }
                 Undo::FreeTriPop(t) => self.free_tris.push(t),
@@ -81,6 +88,7 @@ impl Cdt {
         self.hint = c.hint;
         self.zobrist = c.zobrist;
         self.depth -= 1;
+        self.generation = crate::fresh_generation();
     }
 
     /// Keeps everything since `c` (which must be the innermost open checkpoint). Changes
@@ -92,6 +100,14 @@ impl Cdt {
         );
         self.depth -= 1;
         if self.depth == 0 {
+            // The changes are now permanent: their triangles' vertices changed stars.
+            let slots = self.touched_since(&c);
+            for t in slots {
+                let tri = self.tris[t as usize];
+                if tri.alive() {
+                    self.note_changed(tri.v);
+                }
+            }
             self.journal.clear();
         }
     }
@@ -174,7 +190,8 @@ impl Cdt {
         }
     }
 
-    /// Overwrites triangle slot `t`, keeping the obtuse count and the journal.
+    /// Overwrites triangle slot `t`, keeping the obtuse count and set, the changed
+    /// vertices and the journal.
     #[inline]
     pub(crate) fn set_tri(&mut self, t: u32, new: Tri) {
         let old = self.tris[t as usize];
@@ -184,8 +201,61 @@ impl Cdt {
         if new.counts() {
             self.obtuse += 1;
         }
+        self.index_obtuse(t, old.counts(), new.counts());
+        if self.depth == 0 && new.alive() {
+            self.note_changed(new.v);
+        }
         self.log(Undo::Tri(t, old));
         self.tris[t as usize] = new;
+    }
+
+    /// Moves slot `t` into or out of the obtuse set when its status changes.
+    #[inline]
+    pub(crate) fn index_obtuse(&mut self, t: u32, was: bool, now: bool) {
+        if was == now {
+            return;
+        }
+        if now {
+            if self.obt_pos.len() <= t as usize {
+                self.obt_pos.resize(t as usize + 1, NONE);
+            }
+            self.obt_pos[t as usize] = self.obt_list.len() as u32;
+            self.obt_list.push(t);
+        } else {
+            let i = self.obt_pos[t as usize] as usize;
+            let last = self.obt_list.pop().expect("an obtuse triangle is in the set");
+            if last != t {
+                self.obt_list[i] = last;
+                self.obt_pos[last as usize] = i as u32;
+            }
+            self.obt_pos[t as usize] = NONE;
+        }
+    }
+
+    /// The obtuse set from scratch (after a build wrote the slots directly).
+    pub(crate) fn rebuild_obtuse_index(&mut self) {
+        self.obt_list.clear();
+        self.obt_pos = vec![NONE; self.tris.len()];
+        for t in 0..self.tris.len() {
+            if self.tris[t].counts() {
+                self.obt_pos[t] = self.obt_list.len() as u32;
+                self.obt_list.push(t as u32);
+            }
+        }
+    }
+
+    /// Records the vertices of a triangle written by a permanent change (bounded: past
+    /// the cap the record says "everything", see [`Cdt::take_changed_vertices`]).
+    #[inline]
+    pub(crate) fn note_changed(&mut self, v: [u32; 3]) {
+        let cap = 4 * self.points.len() + 1024;
+        if let Some(list) = &mut self.changed {
+            if list.len() + 3 > cap {
+                self.changed = None;
+            } else {
+                list.extend_from_slice(&v);
+            }
+        }
     }
 
     #[inline]
@@ -250,6 +320,10 @@ impl Cdt {
             self.tris.push(tri);
             if tri.counts() {
                 self.obtuse += 1;
+            }
+            self.index_obtuse(t, false, tri.counts());
+            if self.depth == 0 && tri.alive() {
+                self.note_changed(tri.v);
             }
             t
         }

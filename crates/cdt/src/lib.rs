@@ -18,6 +18,10 @@
 //! - **Undo journal.** [`Cdt::checkpoint`] / [`Cdt::rollback`] / [`Cdt::commit`], nestable:
 //!   while a checkpoint is open every change is journaled, and a rollback restores the exact
 //!   prior state, ids and free lists included.
+//! - **Maintained indexes** (so that a search step costs time for what it touches, not for the
+//!   size of the state): the set of obtuse region triangles ([`Cdt::obtuse_slice`]), a
+//!   [`Cdt::generation`] that changes with every change of state, and the vertices whose
+//!   stars committed changes touched ([`Cdt::take_changed_vertices`]).
 //!
 //! ```
 //! use nonobtuse_cdt::Cdt;
@@ -176,6 +180,23 @@ pub struct Cdt {
     pub(crate) journal: Vec<Undo>,
     pub(crate) depth: usize,
     pub(crate) stack: Vec<(u32, u8)>,
+    /// The obtuse region triangles, in no particular order (`obtuse` of them).
+    pub(crate) obt_list: Vec<u32>,
+    /// Per triangle slot: its index in `obt_list`, or `NONE` (may be shorter than `tris`).
+    pub(crate) obt_pos: Vec<u32>,
+    /// See [`Cdt::generation`].
+    pub(crate) generation: u64,
+    /// Vertices of live triangles written by committed changes since the last
+    /// [`Cdt::take_changed_vertices`] (with repeats); `None` once it grew past its cap.
+    pub(crate) changed: Option<Vec<u32>>,
+}
+
+/// Source of [`Cdt::generation`] numbers: process-wide, so that no two states that ever
+/// differed share one (clones share the number of the state they copy).
+static NEXT_GENERATION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+pub(crate) fn fresh_generation() -> u64 {
+    NEXT_GENERATION.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl Cdt {
@@ -316,6 +337,35 @@ impl Cdt {
         self.obtuse
     }
 
+    /// Region triangles with an obtuse corner, in no particular order (the order depends on
+    /// the history of changes; deterministic for a deterministic history). O(1): the set is
+    /// maintained by every change and every rollback.
+    pub fn obtuse_slice(&self) -> &[TriId] {
+        &self.obt_list
+    }
+
+    /// A number that changes whenever the state changes (insertions, removals, rollbacks);
+    /// equal numbers mean equal states (a clone keeps its original's number until either
+    /// changes). For caches of quantities derived from the whole state.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// The live vertices whose star changed by committed changes (insertions and removals
+    /// outside any checkpoint, or under a checkpoint later committed to depth 0) since the
+    /// last call, each once, ascending; `None` if more changed than it keeps track of (then
+    /// treat every vertex as changed). Rolled-back trials leave nothing here. A change of
+    /// the triangle across a star's link edge shows up as a change of the two link vertices.
+    pub fn take_changed_vertices(&mut self) -> Option<Vec<VertexId>> {
+        let out = self.changed.replace(Vec::new());
+        out.map(|mut v| {
+            v.retain(|&w| self.is_vertex(w));
+            v.sort_unstable();
+            v.dedup();
+            v
+        })
+    }
+
     /// Region triangles with an obtuse corner, ascending, without allocating.
     pub fn obtuse_iter(&self) -> impl Iterator<Item = TriId> + '_ {
         self.tris
@@ -332,12 +382,12 @@ impl Cdt {
         self.zobrist
     }
 
-    /// Region triangles with an obtuse corner, ascending.
+    /// Region triangles with an obtuse corner, ascending (from the maintained set: time
+    /// for the obtuse triangles, not for the whole triangulation).
     pub fn obtuse_triangles(&self) -> Vec<TriId> {
-        (0..self.tris.len())
-            .filter(|&t| self.tris[t].counts())
-            .map(|t| t as TriId)
-            .collect()
+        let mut out = self.obt_list.clone();
+        out.sort_unstable();
+        out
     }
 
     /// Edges of region triangles, each once as `[min, max]`, sorted.

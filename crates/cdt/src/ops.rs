@@ -196,6 +196,7 @@ impl Cdt {
     }
 
     fn insert_at(&mut self, p: Point, loc: Location) -> Result<VertexId, InsertError> {
+        self.generation = crate::fresh_generation();
         let hash = match loc {
             Location::Triangle(_) | Location::Edge { .. } => crate::point_hash(&p),
             _ => 0,
@@ -387,6 +388,7 @@ impl Cdt {
     /// Removes Steiner vertex `v` and re-triangulates its star (constrained Delaunay). If
     /// `v` split a segment, the two halves become one constrained edge again.
     pub fn remove(&mut self, v: VertexId) -> Result<(), RemoveError> {
+        self.generation = crate::fresh_generation();
         if !self.is_vertex(v) {
             return Err(RemoveError::NoSuchVertex(v));
         }

@@ -267,6 +267,51 @@ fn random_point(rng: &mut Pcg64, cdt: &Cdt, bbox: i64) -> Point {
     }
 }
 
+/// Per vertex id: its star by content (vertices, region bit and constrained edges of each
+/// triangle, sorted), `None` for dead ids.
+type Stars = Vec<Option<Vec<([u32; 3], bool, [bool; 3])>>>;
+
+fn stars(c: &Cdt) -> Stars {
+    (0..c.max_vertex_id() as u32)
+        .map(|v| {
+            c.is_vertex(v).then(|| {
+                let mut s: Vec<_> = c
+                    .vertex_triangles(v)
+                    .into_iter()
+                    .map(|t| {
+                        let cons = [0u8, 1, 2].map(|i| c.is_constrained(t, i));
+                        (c.triangle(t), c.in_region(t), cons)
+                    })
+                    .collect();
+                s.sort();
+                s
+            })
+        })
+        .collect()
+}
+
+/// Every live vertex whose star changed since `before` is in `changed` (unless the record
+/// overflowed), and `changed` holds live vertices only.
+fn assert_changed_cover(before: &Stars, c: &Cdt, changed: Option<Vec<u32>>, what: &str) {
+    let Some(changed) = changed else {
+        return;
+    };
+    assert!(changed.iter().all(|&v| c.is_vertex(v)), "{what}: dead vertex");
+    let after = stars(c);
+    for (v, star) in after.iter().enumerate() {
+        if star.is_some() && before.get(v).cloned().flatten() != *star {
+            assert!(
+                changed.binary_search(&(v as u32)).is_ok(),
+                "{what}: vertex {v} changed its star but is not reported"
+            );
+        }
+    }
+}
+
+fn state_changed(before: &Stars, c: &Cdt) -> bool {
+    *before != stars(c)
+}
+
 fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
     let mut rng = Pcg64::seed_from_u64(seed);
     cdt.check_invariants().unwrap();
@@ -274,6 +319,9 @@ fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
     let mut removed = 0;
     for step in 0..steps {
         let action = below(&mut rng, 10);
+        let _ = cdt.take_changed_vertices();
+        let stars_before = stars(&cdt);
+        let generation = cdt.generation();
         if action < 6 {
             let q = random_point(&mut rng, &cdt, bbox);
             let loc = cdt.locate(&q);
@@ -329,8 +377,16 @@ fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
             } else {
                 cdt.rollback(c);
                 assert_eq!(state(&cdt), before, "step {step}: rollback");
+                assert_ne!(cdt.generation(), generation);
+                // A rolled-back trial is no change.
+                assert_eq!(cdt.take_changed_vertices(), Some(vec![]));
             }
         }
+        if state_changed(&stars_before, &cdt) {
+            assert_ne!(cdt.generation(), generation, "step {step}: same generation");
+        }
+        let changed = cdt.take_changed_vertices();
+        assert_changed_cover(&stars_before, &cdt, changed, &format!("step {step}"));
         cdt.check_invariants()
             .unwrap_or_else(|e| panic!("seed {seed} step {step}: {e}"));
     }
