@@ -8,7 +8,7 @@ use nonobtuse_exact::Point;
 
 use super::Engine;
 use crate::Phase;
-use crate::cost::{cost_from, non_superseded_count, trial_cost_ns};
+use crate::cost::{cost_from, trial_cost_ns};
 use crate::rng::Seeded;
 use crate::snap::inner_point;
 
@@ -36,7 +36,7 @@ impl Engine {
     /// The best greedy insertion for one of `targets` (with a depth-2 lookahead),
     /// then a batch of further clearly improving moves for other targets.
     pub(super) fn greedy_move(&mut self, targets: &[TriId]) {
-        let base_ns = non_superseded_count(&self.cdt);
+        let base_ns = self.non_superseded_now();
         let base = cost_from(self.cdt.steiner_count(), base_ns, self.cdt.obtuse_count());
         // (cost, bits, order, point, obtuse vertex, hint, non-superseded count after it)
         let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId, usize)> = Vec::new();
@@ -96,7 +96,11 @@ impl Engine {
         };
         let (_, _, _, p, qv, _, chosen_ns) = scored.remove(chosen);
         let mut used = vec![qv];
+        let before = self.cdt.steiner_count();
         self.apply(p, qv);
+        if self.cdt.steiner_count() > before {
+            self.know_non_superseded(chosen_ns);
+        }
         // Batch: other clearly improving moves for other targets, re-checked on the new
         // state (they were scored on the old one). The non-superseded count after a move is
         // the one its trial found (the same insertion into the same state): a full recount
@@ -116,8 +120,12 @@ impl Engine {
             };
             if c2 + self.strategy().bit_weight * (bits as f64) < now - 0.5 {
                 used.push(qv);
+                let before = self.cdt.steiner_count();
                 self.apply(p, qv);
                 now_ns = ns2;
+                if self.cdt.steiner_count() > before {
+                    self.know_non_superseded(ns2);
+                }
                 extra += 1;
             }
         }

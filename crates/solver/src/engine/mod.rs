@@ -19,7 +19,7 @@ use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
 
 use crate::candidates::local;
-use crate::cost::{cost_of, superseded};
+use crate::cost::{cost_of, non_superseded_count, superseded};
 use crate::geom::MAX_CANDIDATE_BITS;
 use crate::moves::{Improver, MoveOutcome};
 use crate::ortho::is_axis_parallel;
@@ -38,16 +38,39 @@ const MAX_RESETS: u32 = 4;
 const PRUNE_EVERY: u64 = 10;
 
 /// A state with at most this many obtuse triangles is copied whenever it is a new best (of
-/// the run, or of the attempt for resets). Above it, a new best is copied only once it has a
-/// tenth fewer obtuse triangles than the last copy: a copy costs time linear in the size of
-/// the state, and early in a large construction nearly every step is a new best (copying
-/// each was quadratic in the size). The challenge's instances (at most 250 points) start with
-/// at most 302 obtuse triangles, so for them every best is copied as before.
+/// the run, or of the attempt for resets), on inputs of at most [`COPY_EVERY_BEST_MAX_INPUT`]
+/// points. Otherwise a new best is copied only once it has a tenth fewer obtuse triangles
+/// than the last copy (or none): a copy costs time linear in the size of the state, and
+/// early in a large construction nearly every step is a new best (copying each was quadratic
+/// in the size). The challenge's instances (at most 250 points) start with at most 302
+/// obtuse triangles, so for them every best is copied as before.
 const COPY_EVERY_BEST_FROM: usize = 512;
 
-/// A new best with `obtuse` triangles is worth copying when the last copy had `copied`.
-fn worth_copy(obtuse: usize, copied: usize) -> bool {
-    obtuse <= COPY_EVERY_BEST_FROM || obtuse.saturating_mul(10) <= copied.saturating_mul(9)
+/// Inputs up to this many points copy every new best below [`COPY_EVERY_BEST_FROM`] obtuse
+/// triangles. Above it a copy costs more than a step: at 2,000 points, copying each new best
+/// (sorting all edges into a solution) was a fifth of the construction's time, so only
+/// geometrically fewer obtuse triangles are copied (about 30 copies from 300 obtuse).
+const COPY_EVERY_BEST_MAX_INPUT: usize = 500;
+
+/// Inputs with more points than this are *large*: their construction works locally where the
+/// default scans the whole state. Prunes consider only Steiner points near committed changes
+/// ([`Cdt::take_changed_vertices`]) and targets are drawn at random from the obtuse set
+/// instead of classifying every obtuse triangle (see [`Engine::targets`]). Each per-step scan
+/// was linear in the state (at 10,000 points prunes alone cost about a millisecond per
+/// step); the challenge's instances (at most 250 points) keep the scans, so their runs are
+/// unchanged.
+const LARGE_INPUT: usize = 500;
+
+/// Random draws from the obtuse set per target on large inputs (enough to meet the rarer
+/// kinds: triangles facing a constrained edge, non-superseded ones).
+const TARGET_DRAWS_PER_TARGET: usize = 8;
+
+/// A new best with `obtuse` triangles is worth copying when the last copy had `copied`
+/// (`n`: input points).
+fn worth_copy(obtuse: usize, copied: usize, n: usize) -> bool {
+    (obtuse <= COPY_EVERY_BEST_FROM && n <= COPY_EVERY_BEST_MAX_INPUT)
+        || obtuse == 0
+        || obtuse.saturating_mul(10) <= copied.saturating_mul(9)
 }
 
 #[derive(Clone)]
@@ -101,6 +124,12 @@ pub struct Engine {
     /// Steiner hash after the last prune that removed points, consecutive prunes that
     /// came back to it, and the construction step before which prunes pause.
     prune_cycle: (u64, u32, u64),
+    /// The non-superseded count of the state with this [`Cdt::generation`] (a full recount
+    /// per construction step was linear in the size of the state).
+    ns_cache: (u64, usize),
+    /// Prunes must look at every Steiner point: the state was replaced (reset, restart)
+    /// since the last prune, so the CDT's changed-vertex record does not describe it.
+    prune_all: bool,
 }
 
 impl Engine {
@@ -157,6 +186,8 @@ impl Engine {
             initial_obtuse: cdt_initial_obtuse,
             prune_failed: Vec::new(),
             prune_cycle: (0, 0, 0),
+            ns_cache: (0, 0),
+            prune_all: true,
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -173,6 +204,21 @@ impl Engine {
     /// Obtuse triangles now.
     pub fn obtuse(&self) -> usize {
         self.cdt.obtuse_count()
+    }
+
+    /// The non-superseded count of the current state (cached per state generation).
+    pub(super) fn non_superseded_now(&mut self) -> usize {
+        let g = self.cdt.generation();
+        if self.ns_cache.0 != g {
+            self.ns_cache = (g, non_superseded_count(&self.cdt));
+        }
+        self.ns_cache.1
+    }
+
+    /// Records that the current state has `ns` non-superseded triangles (found by a trial
+    /// of the same change).
+    pub(super) fn know_non_superseded(&mut self, ns: usize) {
+        self.ns_cache = (self.cdt.generation(), ns);
     }
 
     /// Steiner points now.
@@ -229,7 +275,7 @@ impl Engine {
         let steiner = self.cdt.steiner_count();
         let better = match &self.best {
             None => true,
-            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner) && worth_copy(obtuse, b.obtuse),
+            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner) && worth_copy(obtuse, b.obtuse, self.n),
         };
         if better {
             let solution = solution_from_cdt(&self.cdt, &self.uid);
@@ -256,8 +302,19 @@ impl Engine {
 
     // ---------------------------------------------------------------- Phase A
 
+    /// The obtuse triangles one construction step works on: up to half the strategy's
+    /// `max_targets` facing a constrained edge at their obtuse corner, then non-superseded
+    /// ones, each kind in random order; superseded ones only when there is nothing else. On
+    /// large inputs the candidates are random draws from the obtuse set (see
+    /// [`LARGE_INPUT`]), so a step's cost does not grow with the number of obtuse triangles.
     fn targets(&mut self) -> Vec<TriId> {
-        let obt = self.cdt.obtuse_triangles();
+        let limit = self.strategy().max_targets;
+        let draws = TARGET_DRAWS_PER_TARGET * limit;
+        let obt = if self.n > LARGE_INPUT && self.cdt.obtuse_count() > draws {
+            self.draw_obtuse(draws)
+        } else {
+            self.cdt.obtuse_triangles()
+        };
         let mut ns: Vec<TriId> = Vec::new();
         let mut facing: Vec<TriId> = Vec::new();
         let mut rest: Vec<TriId> = Vec::new();
@@ -285,6 +342,22 @@ impl Engine {
             rest.truncate(limit);
             out = rest;
         }
+        out
+    }
+
+    /// `k` distinct obtuse triangles drawn uniformly at random (`k` below the obtuse count).
+    fn draw_obtuse(&mut self, k: usize) -> Vec<TriId> {
+        let m = self.cdt.obtuse_count();
+        let mut picked: Vec<usize> = Vec::with_capacity(k);
+        while picked.len() < k {
+            let i = self.rand_below(m);
+            if !picked.contains(&i) {
+                picked.push(i);
+            }
+        }
+        let all = self.cdt.obtuse_slice();
+        let mut out: Vec<TriId> = picked.into_iter().map(|i| all[i]).collect();
+        out.sort_unstable();
         out
     }
 
@@ -331,7 +404,7 @@ impl Engine {
         let obt = self.cdt.obtuse_count();
         if obt < self.attempt_min.0 {
             self.attempt_min = (obt, self.construct_steps);
-            if self.attempt_best.is_none() || worth_copy(obt, self.attempt_copied) {
+            if self.attempt_best.is_none() || worth_copy(obt, self.attempt_copied, self.n) {
                 self.attempt_best = Some(self.cdt.clone());
                 self.attempt_copied = obt;
             }
@@ -347,6 +420,7 @@ impl Engine {
                 self.resets += 1;
                 self.attempt += 1;
                 self.cdt = best;
+                self.prune_all = true;
                 self.threat.clear();
                 self.changed.clear();
                 self.attempt_min.1 = self.construct_steps;
@@ -402,6 +476,7 @@ impl Engine {
     fn restart(&mut self) {
         self.attempt += 1;
         self.cdt = self.initial.clone();
+        self.prune_all = true;
         self.threat.clear();
         self.changed.clear();
         self.attempt_min = (usize::MAX, self.construct_steps);
@@ -417,7 +492,10 @@ impl Engine {
     fn apply(&mut self, p: Point, target_vertex: VertexId) {
         self.bump_threat(target_vertex);
         self.changed.clear();
-        match self.cdt.insert(p) {
+        // Walk from the repaired corner: the new point is near it (a walk from the last
+        // insertion crossed a large state).
+        let hint = self.cdt.vertex_triangle(target_vertex).unwrap_or(u32::MAX);
+        match self.cdt.insert_from(p, hint) {
             Ok(v) => {
                 self.changed.push(v);
                 self.bump_threat(v);

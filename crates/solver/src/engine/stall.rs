@@ -87,7 +87,7 @@ impl Engine {
             let t = obt[(start + j) % obt.len()];
             if let Some(p) = self.lepp_point(t)
                 && p.bit_size() <= self.bit_cap
-                && self.cdt.locate(&p) != Location::Outside
+                && self.cdt.locate_from(&p, t) != Location::Outside
             {
                 let qv = self.cdt.triangle(t)[self.cdt.obtuse_corner(t).unwrap_or(0) as usize];
                 let before = self.cdt.steiner_count();
@@ -103,10 +103,29 @@ impl Engine {
     /// Removes every Steiner point (largest coordinates first) whose removal leaves no more
     /// obtuse triangles than before; returns how many went. Keeps a stalled construction
     /// from piling up points (and long coordinates) that no longer help.
+    ///
+    /// On large inputs only points whose [`Engine::star_signature`] may have changed since
+    /// the last prune are looked at: those of stars that committed changes touched, and their
+    /// neighbours (the signature includes the vertex across each link edge). Every other
+    /// point was looked at by the last prune and would be skipped again.
     pub(super) fn prune(&mut self) -> usize {
-        let mut vs: Vec<(u64, VertexId)> = self
-            .cdt
-            .steiner_vertices()
+        let changed = self.cdt.take_changed_vertices();
+        let all = std::mem::replace(&mut self.prune_all, false);
+        let pool: Vec<VertexId> = match changed {
+            Some(changed) if !all && self.n > super::LARGE_INPUT => {
+                let mut near = Vec::with_capacity(changed.len() * 7);
+                for v in changed {
+                    near.push(v);
+                    near.extend(self.cdt.vertex_neighbors(v));
+                }
+                near.retain(|&v| self.cdt.is_steiner(v));
+                near.sort_unstable();
+                near.dedup();
+                near
+            }
+            _ => self.cdt.steiner_vertices(),
+        };
+        let mut vs: Vec<(u64, VertexId)> = pool
             .into_iter()
             .map(|v| (self.cdt.point(v).bit_size(), v))
             .collect();
