@@ -223,7 +223,10 @@ impl Cdt {
             self.obt_list.push(t);
         } else {
             let i = self.obt_pos[t as usize] as usize;
-            let last = self.obt_list.pop().expect("an obtuse triangle is in the set");
+            let last = self
+                .obt_list
+                .pop()
+                .expect("an obtuse triangle is in the set");
             if last != t {
                 self.obt_list[i] = last;
                 self.obt_pos[last as usize] = i as u32;

@@ -296,7 +296,10 @@ fn assert_changed_cover(before: &Stars, c: &Cdt, changed: Option<Vec<u32>>, what
     let Some(changed) = changed else {
         return;
     };
-    assert!(changed.iter().all(|&v| c.is_vertex(v)), "{what}: dead vertex");
+    assert!(
+        changed.iter().all(|&v| c.is_vertex(v)),
+        "{what}: dead vertex"
+    );
     let after = stars(c);
     for (v, star) in after.iter().enumerate() {
         if star.is_some() && before.get(v).cloned().flatten() != *star {

@@ -275,7 +275,9 @@ impl Engine {
         let steiner = self.cdt.steiner_count();
         let better = match &self.best {
             None => true,
-            Some(b) => (obtuse, steiner) < (b.obtuse, b.steiner) && worth_copy(obtuse, b.obtuse, self.n),
+            Some(b) => {
+                (obtuse, steiner) < (b.obtuse, b.steiner) && worth_copy(obtuse, b.obtuse, self.n)
+            }
         };
         if better {
             let solution = solution_from_cdt(&self.cdt, &self.uid);
