@@ -494,9 +494,15 @@ impl Engine {
     fn apply(&mut self, p: Point, target_vertex: VertexId) {
         self.bump_threat(target_vertex);
         self.changed.clear();
-        // Walk from the repaired corner: the new point is near it (a walk from the last
-        // insertion crossed a large state).
-        let hint = self.cdt.vertex_triangle(target_vertex).unwrap_or(u32::MAX);
+        // On large inputs the walk starts at the repaired corner: the new point is near it,
+        // and a walk from the last insertion crossed the state. (Small inputs keep the old
+        // start: a point on an edge may then be split from the other side, which changes
+        // the search path under cocircular ties.)
+        let hint = if self.n > LARGE_INPUT {
+            self.cdt.vertex_triangle(target_vertex).unwrap_or(u32::MAX)
+        } else {
+            u32::MAX
+        };
         match self.cdt.insert_from(p, hint) {
             Ok(v) => {
                 self.changed.push(v);

@@ -128,14 +128,19 @@ fn a_trial_predicts_the_count_after_the_same_insertion() {
 
 #[test]
 fn bests_are_copied_each_time_up_to_the_threshold_then_per_tenth() {
-    use super::{COPY_EVERY_BEST_FROM, worth_copy};
+    use super::{COPY_EVERY_BEST_FROM, COPY_EVERY_BEST_MAX_INPUT, worth_copy};
     let m = COPY_EVERY_BEST_FROM;
-    assert!(worth_copy(0, 1) && worth_copy(m, m + 1) && worth_copy(m - 1, m));
+    let small = COPY_EVERY_BEST_MAX_INPUT;
+    assert!(worth_copy(0, 1, small) && worth_copy(m, m + 1, small) && worth_copy(m - 1, m, small));
     // Above the threshold: only once a tenth fewer than the last copy.
-    assert!(!worth_copy(m + 1, m + 2));
-    assert!(!worth_copy(1000, 1100));
-    assert!(worth_copy(990, 1100));
-    assert!(worth_copy(5000, usize::MAX));
+    assert!(!worth_copy(m + 1, m + 2, small));
+    assert!(!worth_copy(1000, 1100, small));
+    assert!(worth_copy(990, 1100, small));
+    assert!(worth_copy(5000, usize::MAX, small));
+    // Large inputs: per tenth at every count, and always the first non-obtuse state.
+    let large = small + 1;
+    assert!(!worth_copy(m, m + 1, large) && !worth_copy(20, 21, large));
+    assert!(worth_copy(18, 20, large) && worth_copy(0, 1, large));
 }
 
 #[test]
