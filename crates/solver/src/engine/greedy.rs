@@ -8,13 +8,17 @@ use nonobtuse_exact::Point;
 
 use super::Engine;
 use crate::Phase;
-use crate::cost::{cost_from, non_superseded_count, trial_cost_ns};
+use crate::cost::{cost_from, trial_cost_ns};
 use crate::rng::Seeded;
 use crate::snap::inner_point;
 
 /// Lookahead is on once at most this many obtuse triangles are left (or a quarter of the
 /// input CDT's).
 const LOOKAHEAD_FROM: usize = 8;
+
+/// The most obtuse triangles at which the lookahead starts on large inputs (the challenge's
+/// inputs start it at a quarter of at most 302).
+const LOOKAHEAD_LARGE_FROM: usize = 64;
 
 /// Root moves that get a second-level lookahead.
 const LOOKAHEAD_ROOTS: usize = 4;
@@ -36,7 +40,7 @@ impl Engine {
     /// The best greedy insertion for one of `targets` (with a depth-2 lookahead),
     /// then a batch of further clearly improving moves for other targets.
     pub(super) fn greedy_move(&mut self, targets: &[TriId]) {
-        let base_ns = non_superseded_count(&self.cdt);
+        let base_ns = self.non_superseded_now();
         let base = cost_from(self.cdt.steiner_count(), base_ns, self.cdt.obtuse_count());
         // (cost, bits, order, point, obtuse vertex, hint, non-superseded count after it)
         let mut scored: Vec<(f64, u64, usize, Point, VertexId, TriId, usize)> = Vec::new();
@@ -96,7 +100,11 @@ impl Engine {
         };
         let (_, _, _, p, qv, _, chosen_ns) = scored.remove(chosen);
         let mut used = vec![qv];
+        let before = self.cdt.steiner_count();
         self.apply(p, qv);
+        if self.cdt.steiner_count() > before {
+            self.know_non_superseded(chosen_ns);
+        }
         // Batch: other clearly improving moves for other targets, re-checked on the new
         // state (they were scored on the old one). The non-superseded count after a move is
         // the one its trial found (the same insertion into the same state): a full recount
@@ -116,8 +124,12 @@ impl Engine {
             };
             if c2 + self.strategy().bit_weight * (bits as f64) < now - 0.5 {
                 used.push(qv);
+                let before = self.cdt.steiner_count();
                 self.apply(p, qv);
                 now_ns = ns2;
+                if self.cdt.steiner_count() > before {
+                    self.know_non_superseded(ns2);
+                }
                 extra += 1;
             }
         }
@@ -237,7 +249,17 @@ impl Engine {
 
     /// Depth-2 lookahead pays off in the endgame (few obtuse triangles left, each fix likely
     /// to create another); early on, plain greedy steps are cheaper per obtuse triangle fixed.
+    ///
+    /// On large inputs "a quarter of the input's obtuse triangles" is no endgame (at 10,000
+    /// points it is over a thousand): there the lookahead starts at
+    /// [`LOOKAHEAD_LARGE_FROM`] at most.
     fn lookahead(&self) -> bool {
-        self.cdt.obtuse_count() <= LOOKAHEAD_FROM.max(self.initial_obtuse / 4)
+        let from = LOOKAHEAD_FROM.max(self.initial_obtuse / 4);
+        let from = if self.n > super::LARGE_INPUT {
+            from.min(LOOKAHEAD_LARGE_FROM)
+        } else {
+            from
+        };
+        self.cdt.obtuse_count() <= from
     }
 }
