@@ -16,6 +16,10 @@ use crate::snap::inner_point;
 /// input CDT's).
 const LOOKAHEAD_FROM: usize = 8;
 
+/// The most obtuse triangles at which the lookahead starts on large inputs (the challenge's
+/// inputs start it at a quarter of at most 302).
+const LOOKAHEAD_LARGE_FROM: usize = 64;
+
 /// Root moves that get a second-level lookahead.
 const LOOKAHEAD_ROOTS: usize = 4;
 
@@ -245,7 +249,17 @@ impl Engine {
 
     /// Depth-2 lookahead pays off in the endgame (few obtuse triangles left, each fix likely
     /// to create another); early on, plain greedy steps are cheaper per obtuse triangle fixed.
+    ///
+    /// On large inputs "a quarter of the input's obtuse triangles" is no endgame (at 10,000
+    /// points it is over a thousand): there the lookahead starts at
+    /// [`LOOKAHEAD_LARGE_FROM`] at most.
     fn lookahead(&self) -> bool {
-        self.cdt.obtuse_count() <= LOOKAHEAD_FROM.max(self.initial_obtuse / 4)
+        let from = LOOKAHEAD_FROM.max(self.initial_obtuse / 4);
+        let from = if self.n > super::LARGE_INPUT {
+            from.min(LOOKAHEAD_LARGE_FROM)
+        } else {
+            from
+        };
+        self.cdt.obtuse_count() <= from
     }
 }
