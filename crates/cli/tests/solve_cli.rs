@@ -205,3 +205,48 @@ fn portfolio_with_a_step_budget_gives_identical_files() {
             .starts_with("nonobtuse ")
     );
 }
+
+/// The result line and the meta say after how many steps the first non-obtuse state came, and
+/// it is that step: a run capped one step earlier still has obtuse triangles (exit 3).
+#[test]
+fn first_non_obtuse_steps_are_reported_and_exact() {
+    let dir = temp_dir("first-steps");
+    let inst = challenge("point-set_80_1675b331");
+    let run = |steps: u64, name: &str| {
+        let out_file = dir.join(name);
+        let k = steps.to_string();
+        let out = nonobtuse(&[
+            "solve",
+            s(&inst),
+            "-o",
+            s(&out_file),
+            "--steps",
+            &k,
+            "--seed",
+            "1",
+        ]);
+        no_panic(&out);
+        (out, out_file)
+    };
+    let (out, file) = run(3000, "full.solution.json");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let line = text(&out.stdout);
+    let field = |key: &str| -> String {
+        line.split_whitespace()
+            .find_map(|w| w.strip_prefix(key))
+            .unwrap_or_else(|| panic!("no {key} in {line}"))
+            .to_string()
+    };
+    let k: u64 = field("first_steps=").parse().unwrap();
+    assert!(field("first_cpu=").ends_with('s'), "{line}");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert_eq!(meta["meta"]["first_non_obtuse_steps"], serde_json::json!(k));
+    assert!(k >= 1 && k <= meta["meta"]["steps"].as_u64().unwrap());
+    let (at, _) = run(k, "at.solution.json");
+    assert_eq!(at.status.code(), Some(0), "{}", text(&at.stdout));
+    if k > 1 {
+        let (before, _) = run(k - 1, "before.solution.json");
+        assert_eq!(before.status.code(), Some(3), "{}", text(&before.stdout));
+    }
+}
