@@ -135,6 +135,8 @@ fn main() {
     let (mut from, mut iters, mut restarts, mut seed, mut out) =
         (None, 200_000u64, 20u64, 1u64, "/tmp/discover".to_string());
     let mut m: Option<usize> = None;
+    let mut verbose = false;
+    let mut thi = 5.0f64;
     while let Some(a) = args.next() {
         let v = args.next().expect("value");
         match a.as_str() {
@@ -143,6 +145,8 @@ fn main() {
             "--restarts" => restarts = v.parse().unwrap(),
             "--seed" => seed = v.parse().unwrap(),
             "--out" => out = v,
+            "--thi" => thi = v.parse().unwrap(),
+            "--verbose" => verbose = v != "0",
             "--m" => m = Some(v.parse().unwrap()),
             _ => panic!("unknown {a}"),
         }
@@ -202,7 +206,8 @@ fn main() {
             continue;
         };
         let mut best_e = e;
-        let (t_hi, t_lo) = (5.0f64, 0.02f64);
+        let mut best_cfg = cur.clone();
+        let (t_hi, t_lo) = (thi, 0.02f64);
         for it in 0..iters {
             let temp = t_hi * (t_lo / t_hi).powf(it as f64 / iters as f64);
             let i = rng.below(cur.len());
@@ -240,6 +245,7 @@ fn main() {
                         e = ne;
                         if e < best_e {
                             best_e = e;
+                            best_cfg = cur.clone();
                         }
                         if obt == 0 && total <= k {
                             found += 1;
@@ -254,6 +260,9 @@ fn main() {
             }
         }
         eprintln!("restart {restart}: best energy {best_e:.4}");
+        if verbose {
+            describe_best(&inst, &best_cfg);
+        }
     }
     println!("found {found}");
 }
@@ -322,5 +331,29 @@ fn report(inst: &Instance, cur: &[Sp], segs: &[(Point, Point)], out: &str, resta
             feet.iter().map(|&u| name(u)).collect::<Vec<_>>(),
             rights
         );
+    }
+}
+
+/// The obtuse triangles left in a configuration (with the forced feet), by vertex.
+fn describe_best(inst: &Instance, cur: &[Sp]) {
+    let mut cdt = Cdt::new(inst.points.clone(), &inst.boundary, &inst.constraints).unwrap();
+    for s in cur {
+        let _ = cdt.insert(s.p.clone());
+    }
+    let feet = auto_feet(&mut cdt, 64);
+    let n = inst.points.len() as u32;
+    let name = |u: VertexId| if u < n { format!("i{u}") } else { format!("s{u}") };
+    let pts: Vec<String> = cdt
+        .steiner_vertices()
+        .iter()
+        .map(|&v| {
+            let (x, y) = cdt.point(v).to_f64();
+            format!("{}({x:.1},{y:.1})", name(v))
+        })
+        .collect();
+    eprintln!("  {} feet; points {}", feet, pts.join(" "));
+    for t in cdt.obtuse_iter() {
+        let tv = cdt.triangle(t);
+        eprintln!("  obtuse {:?} at {}", tv.map(name), name(tv[cdt.obtuse_corner(t).unwrap() as usize]));
     }
 }

@@ -47,7 +47,8 @@ fn assert_monotone(uid: &str, seed: u64, n: u64) {
 
 #[test]
 fn small_instance_longer_budget_extends_the_same_run() {
-    // The longer run goes past the first hand-off to the cluster walk (3,000 engine steps).
+    // The longer run goes past the first hand-off to the cluster walk (3,000 engine steps)
+    // and past the first switch of the seed-halving restarts (2,500 steps).
     assert_monotone("point-set_10_d009159f", 2, 1_600);
 }
 
@@ -57,7 +58,9 @@ fn larger_instance_longer_budget_extends_the_same_run() {
 }
 
 /// On a small instance the session runs the plain engine with its own seed first (with or
-/// without the small-instance search), so its best is never worse than the engine's alone.
+/// without the small-instance search: with the seed-halving restarts it is the first of the
+/// members and runs 2,500 steps before the next starts), so its best is never worse than the
+/// engine's alone over those steps.
 #[test]
 fn small_session_is_never_worse_than_its_first_engine_round() {
     for uid in [
@@ -66,7 +69,7 @@ fn small_session_is_never_worse_than_its_first_engine_round() {
     ] {
         let inst = challenge(uid);
         let mut e = Engine::new(&inst, 4).unwrap();
-        for _ in 0..3_000 {
+        for _ in 0..2_500 {
             e.step();
         }
         let plain = e.best_feasible_steiner().expect("non-obtuse");

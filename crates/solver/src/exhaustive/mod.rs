@@ -46,8 +46,11 @@ use crate::strategy::REPAIR_CANDIDATES;
 use crate::warm_start::{cdt_from_solution, solution_from_cdt};
 use crate::{Session, SolverError, SolverOptions};
 
+mod halving;
 mod small;
 mod walk;
+
+use halving::Halving;
 
 pub(crate) use small::SmallDriver;
 pub use small::{SMALL_MAX_POINTS, SmallOptions, SmallResult, solve_small};

@@ -146,8 +146,14 @@ pub const SMALL_MAX_POINTS: usize = 30;
 /// on one (`simple-polygon-exterior_20_92dcd467`, 21 vs 20): restarting the engine with a
 /// new seed after each walk throws away the engine's own later gains. Follow-up: continue
 /// the same engine between walks, then measure again.
-const SMALL_IN_SESSION: bool = false;
+const SMALL_IN_SESSION: bool = true;
 
+/// Sessions on small instances restart with diverse seeds by successive halving
+/// ([`Halving`]) instead of the cluster walks.
+const HALVING: bool = true;
+/// The engine keeps running between walks instead of restarting with a new seed (the
+/// follow-up of the measurement at [`SMALL_IN_SESSION`]).
+const CONTINUE_ENGINE: bool = true;
 /// Engine steps of each normal-solver run before its best solution is handed to the
 /// cluster walk (the default of [`SmallOptions::steps`]).
 const ENGINE_ROUND_STEPS: u64 = 3000;
@@ -177,6 +183,13 @@ pub(crate) struct SmallDriver {
     steps: u64,
     /// Steps of the engines retired by restarts.
     retired: u64,
+    /// Engine step at which the current round ends (the engine continues between walks).
+    round_end: u64,
+    /// Steiner hash of the last state handed to a walk (the same state is not walked twice).
+    walked: Option<u64>,
+    /// Restarts with diverse seeds by successive halving (with [`HALVING`], instead of the
+    /// cluster walks).
+    halving: Option<Halving>,
 }
 
 impl SmallDriver {
@@ -199,12 +212,15 @@ impl SmallDriver {
             best: None,
             steps: 0,
             retired: 0,
+            round_end: ENGINE_ROUND_STEPS,
+            walked: None,
+            halving: HALVING.then(|| Halving::new(seed)),
         })
     }
 
     /// Steps done outside the current engine.
     pub(crate) fn steps(&self) -> u64 {
-        self.steps + self.retired
+        self.steps + self.retired + self.halving.as_ref().map_or(0, Halving::steps)
     }
 
     /// Steiner count of the best non-obtuse state the driver holds.
@@ -226,9 +242,26 @@ impl SmallDriver {
         }
     }
 
-    /// One unit of work: an engine step, a hand-off of the engine's best to a new walk, one
-    /// cluster of the walk, or a restart of the engine with the next seed.
+    /// One unit of work: an engine step, a hand-off of the engine's best to a new walk, or
+    /// one cluster of the walk. With [`CONTINUE_ENGINE`] the engine keeps running between
+    /// walks (a new round every [`ENGINE_ROUND_STEPS`] of its steps, walking its best only
+    /// if that changed); otherwise it restarts with the next seed after each walk.
     pub(crate) fn step(&mut self, engine: &mut Engine) {
+        if let Some(h) = &mut self.halving {
+            match h.step(&self.instance, engine) {
+                Some(e) => {
+                    if let Some(k) = e.best_feasible_steiner()
+                        && self.best.as_ref().is_none_or(|b| k < b.0)
+                        && let Some(sol) = e.best_solution()
+                    {
+                        self.best = Some((k, sol));
+                    }
+                }
+                // Every member finished: count a step so the session's budget runs out.
+                None => self.steps += 1,
+            }
+            return;
+        }
         if let Some((walk, cdt)) = &mut self.walk {
             self.steps += 1;
             let r = walk.step(&mut self.search, cdt);
@@ -238,12 +271,12 @@ impl SmallDriver {
             }
             if r == WalkStep::Done {
                 self.walk = None;
-                self.restart(engine);
+                self.end_round(engine);
             }
             return;
         }
         let feasible = engine.best_feasible_steiner().is_some();
-        let round_over = engine.steps() >= ENGINE_ROUND_STEPS || engine.finished();
+        let round_over = engine.steps() >= self.round_end || engine.finished();
         // Without any non-obtuse state yet, the engine keeps going: a restart would lose it.
         if !round_over || (!feasible && self.best.is_none() && !engine.finished()) {
             engine.step();
@@ -253,10 +286,12 @@ impl SmallDriver {
         let start = engine
             .best_solution()
             .filter(|_| feasible)
-            .and_then(|sol| cdt_from_solution(&self.instance, &sol).ok());
+            .and_then(|sol| cdt_from_solution(&self.instance, &sol).ok())
+            .filter(|c| self.walked != Some(c.steiner_hash()));
         match start {
             Some(cdt) => {
                 self.offer(&cdt);
+                self.walked = Some(cdt.steiner_hash());
                 let walk = Walk::new(
                     &cdt,
                     DRIVER_MAX_CLUSTER,
@@ -265,7 +300,18 @@ impl SmallDriver {
                 );
                 self.walk = Some((walk, cdt));
             }
-            None => self.restart(engine),
+            None => self.end_round(engine),
+        }
+    }
+
+    /// After a round: the next round of the same engine, or (if it finished, or without
+    /// [`CONTINUE_ENGINE`]) a fresh engine with the next seed.
+    fn end_round(&mut self, engine: &mut Engine) {
+        if CONTINUE_ENGINE && !engine.finished() {
+            self.round_end = engine.steps() + ENGINE_ROUND_STEPS;
+        } else {
+            self.restart(engine);
+            self.round_end = ENGINE_ROUND_STEPS;
         }
     }
 
