@@ -13,8 +13,8 @@
 
 use nonobtuse_cdt::{Cdt, VertexId};
 use nonobtuse_exact::Point;
-use nonobtuse_model::{Instance, Solution};
 use nonobtuse_exact::{AngleClass, BigInt, BigRational, SegmentPosition, angle_at, on_segment};
+use nonobtuse_model::{Instance, Solution};
 
 struct Rng(u64);
 impl Rng {
@@ -69,7 +69,8 @@ fn angle_excess(cdt: &Cdt) -> f64 {
         for (p, q, r) in [(a, b, c), (b, c, a), (c, a, b)] {
             let u = (q.0 - p.0, q.1 - p.1);
             let v = (r.0 - p.0, r.1 - p.1);
-            let cos = (u.0 * v.0 + u.1 * v.1) / ((u.0 * u.0 + u.1 * u.1).sqrt() * (v.0 * v.0 + v.1 * v.1).sqrt());
+            let cos = (u.0 * v.0 + u.1 * v.1)
+                / ((u.0 * u.0 + u.1 * u.1).sqrt() * (v.0 * v.0 + v.1 * v.1).sqrt());
             if cos < 0.0 {
                 e += cos.clamp(-1.0, 0.0).acos().to_degrees() - 90.0;
             }
@@ -86,7 +87,9 @@ fn auto_feet(cdt: &mut Cdt, cap: usize) -> usize {
     while added < cap {
         let mut foot = None;
         for t in cdt.obtuse_iter() {
-            let Some(c) = cdt.obtuse_corner(t) else { continue };
+            let Some(c) = cdt.obtuse_corner(t) else {
+                continue;
+            };
             if !cdt.is_constrained(t, c) {
                 continue;
             }
@@ -176,9 +179,9 @@ fn main() {
                 .iter()
                 .map(|p| Sp {
                     p: p.clone(),
-                    seg: segs.iter().position(|(a, b)| {
-                        on_segment(p, a, b) == SegmentPosition::Interior
-                    }),
+                    seg: segs
+                        .iter()
+                        .position(|(a, b)| on_segment(p, a, b) == SegmentPosition::Interior),
                 })
                 .collect()
         }
@@ -221,7 +224,11 @@ fn main() {
                     // Foot of a random vertex (input or Steiner) on the segment.
                     let pool = inst.points.len() + cur.len();
                     let j = rng.below(pool);
-                    let v = if j < inst.points.len() { inst.points[j].clone() } else { cur[j - inst.points.len()].p.clone() };
+                    let v = if j < inst.points.len() {
+                        inst.points[j].clone()
+                    } else {
+                        cur[j - inst.points.len()].p.clone()
+                    };
                     match Point::foot_inside_segment(&v, a, b) {
                         Some(f) => cur[i].p = f,
                         None => continue,
@@ -267,10 +274,19 @@ fn main() {
     println!("found {found}");
 }
 
-fn random_point(rng: &mut Rng, base: &Cdt, region: &[u32], segs: &[(Point, Point)], inner: bool) -> Sp {
+fn random_point(
+    rng: &mut Rng,
+    base: &Cdt,
+    region: &[u32],
+    segs: &[(Point, Point)],
+    inner: bool,
+) -> Sp {
     if !inner && rng.unit() < 0.4 {
         let s = rng.below(segs.len());
-        return Sp { p: on_seg(&segs[s].0, &segs[s].1, rng.unit()), seg: Some(s) };
+        return Sp {
+            p: on_seg(&segs[s].0, &segs[s].1, rng.unit()),
+            seg: Some(s),
+        };
     }
     let t = region[rng.below(region.len())];
     let [a, b, c] = base.triangle_points(t).map(|p| p.to_f64());
@@ -281,7 +297,10 @@ fn random_point(rng: &mut Rng, base: &Cdt, region: &[u32], segs: &[(Point, Point
     }
     let x = a.0 + u * (b.0 - a.0) + v * (c.0 - a.0);
     let y = a.1 + u * (b.1 - a.1) + v * (c.1 - a.1);
-    Sp { p: snap_grid(x, y), seg: None }
+    Sp {
+        p: snap_grid(x, y),
+        seg: None,
+    }
 }
 
 fn report(inst: &Instance, cur: &[Sp], segs: &[(Point, Point)], out: &str, restart: u64, it: u64) {
@@ -304,7 +323,9 @@ fn report(inst: &Instance, cur: &[Sp], segs: &[(Point, Point)], out: &str, resta
     for v in cdt.steiner_vertices() {
         let p = cdt.point(v);
         let (x, y) = p.to_f64();
-        let seg = segs.iter().position(|(a, b)| on_segment(p, a, b) == SegmentPosition::Interior);
+        let seg = segs
+            .iter()
+            .position(|(a, b)| on_segment(p, a, b) == SegmentPosition::Interior);
         let nb: Vec<VertexId> = cdt.vertex_neighbors(v);
         let mut feet = Vec::new();
         if let Some(s) = seg {
@@ -314,7 +335,13 @@ fn report(inst: &Instance, cur: &[Sp], segs: &[(Point, Point)], out: &str, resta
                 }
             }
         }
-        let name = |u: VertexId| if (u as usize) < n { format!("i{u}") } else { format!("s{u}") };
+        let name = |u: VertexId| {
+            if (u as usize) < n {
+                format!("i{u}")
+            } else {
+                format!("s{u}")
+            }
+        };
         let mut rights = Vec::new();
         for t in cdt.vertex_triangles(v) {
             let tv = cdt.triangle(t);
@@ -342,7 +369,13 @@ fn describe_best(inst: &Instance, cur: &[Sp]) {
     }
     let feet = auto_feet(&mut cdt, 64);
     let n = inst.points.len() as u32;
-    let name = |u: VertexId| if u < n { format!("i{u}") } else { format!("s{u}") };
+    let name = |u: VertexId| {
+        if u < n {
+            format!("i{u}")
+        } else {
+            format!("s{u}")
+        }
+    };
     let pts: Vec<String> = cdt
         .steiner_vertices()
         .iter()
@@ -354,6 +387,10 @@ fn describe_best(inst: &Instance, cur: &[Sp]) {
     eprintln!("  {} feet; points {}", feet, pts.join(" "));
     for t in cdt.obtuse_iter() {
         let tv = cdt.triangle(t);
-        eprintln!("  obtuse {:?} at {}", tv.map(name), name(tv[cdt.obtuse_corner(t).unwrap() as usize]));
+        eprintln!(
+            "  obtuse {:?} at {}",
+            tv.map(name),
+            name(tv[cdt.obtuse_corner(t).unwrap() as usize])
+        );
     }
 }

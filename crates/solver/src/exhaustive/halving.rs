@@ -106,7 +106,11 @@ impl Halving {
     fn halve(&mut self, engine: &Engine) {
         let score = |m: usize| {
             let e = if m == 0 { engine } else { &self.extra[m - 1] };
-            (e.best_feasible_steiner().unwrap_or(usize::MAX), e.obtuse(), m)
+            (
+                e.best_feasible_steiner().unwrap_or(usize::MAX),
+                e.obtuse(),
+                m,
+            )
         };
         let mut ranked = self.alive.clone();
         ranked.sort_by_key(|&m| score(m));
@@ -170,6 +174,9 @@ mod tests {
             .map(|m| alone[m])
             .min()
             .unwrap();
-        assert!(kept.iter().all(|&k| k <= dropped_best), "{kept:?} vs {dropped_best}");
+        assert!(
+            kept.iter().all(|&k| k <= dropped_best),
+            "{kept:?} vs {dropped_best}"
+        );
     }
 }
