@@ -140,19 +140,28 @@ pub fn solve_small(
 /// several times larger, where the normal improver's cheaper moves make better use of time.
 pub const SMALL_MAX_POINTS: usize = 30;
 
-/// Sessions run the small-instance search: off by measurement. At `--steps 6000` (seed 0,
-/// about 2-4 CPU s) on the 11 challenge instances with n <= 20 above the best known and 12
-/// unseen generated ones (10-20 points), it matched the plain engine on 22 and lost a point
-/// on one (`simple-polygon-exterior_20_92dcd467`, 21 vs 20): restarting the engine with a
-/// new seed after each walk throws away the engine's own later gains. Follow-up: continue
-/// the same engine between walks, then measure again.
-const SMALL_IN_SESSION: bool = true;
+/// Sessions run the small-instance search: off by measurement, in all three forms.
+/// - Cluster walks with a fresh engine seed after each walk: at `--steps 6000` (seed 0, about
+///   2-4 CPU s) on the 11 challenge instances with n <= 20 above the best known and 12 unseen
+///   generated ones (10-20 points), it matched the plain engine on 22 and lost a point on one
+///   (`simple-polygon-exterior_20_92dcd467`, 21 vs 20).
+/// - Cluster walks with the engine continued between walks ([`CONTINUE_ENGINE`]): at
+///   `solve --steps 20000 --seed 0` (about 5 CPU s each) on the 50 challenge instances with
+///   n <= 20, 575 points against the plain engine's 576 (10 above the best known against 11),
+///   at the same CPU time: within run-to-run noise.
+/// - Seed-halving restarts ([`HALVING`]): at `--steps 20000`, seeds 0 and 1, on the same 50:
+///   575 and 575 against 576 and 575 (12 above the best known against 11 on both seeds); it
+///   reaches the best known on some instances the single run misses
+///   (`simple-polygon-exterior-20_20_0f96fb2c` 18 vs 20, `point-set_20_0c4009d9` 21 vs 22) and
+///   loses on others that need one long run (`simple-polygon-exterior_10_74050e4d` 8 vs 7);
+///   at `bench --time 5` on a loaded machine (fewer steps) 593 against 589.
+const SMALL_IN_SESSION: bool = false;
 
-/// Sessions on small instances restart with diverse seeds by successive halving
-/// ([`Halving`]) instead of the cluster walks.
+/// With [`SMALL_IN_SESSION`], sessions on small instances restart with diverse seeds by
+/// successive halving ([`Halving`]) instead of the cluster walks.
 const HALVING: bool = true;
-/// The engine keeps running between walks instead of restarting with a new seed (the
-/// follow-up of the measurement at [`SMALL_IN_SESSION`]).
+/// The cluster-walk driver keeps its engine running between walks instead of restarting
+/// it with a new seed.
 const CONTINUE_ENGINE: bool = true;
 /// Engine steps of each normal-solver run before its best solution is handed to the
 /// cluster walk (the default of [`SmallOptions::steps`]).
