@@ -140,14 +140,29 @@ pub fn solve_small(
 /// several times larger, where the normal improver's cheaper moves make better use of time.
 pub const SMALL_MAX_POINTS: usize = 30;
 
-/// Sessions run the small-instance search: off by measurement. At `--steps 6000` (seed 0,
-/// about 2-4 CPU s) on the 11 challenge instances with n <= 20 above the best known and 12
-/// unseen generated ones (10-20 points), it matched the plain engine on 22 and lost a point
-/// on one (`simple-polygon-exterior_20_92dcd467`, 21 vs 20): restarting the engine with a
-/// new seed after each walk throws away the engine's own later gains. Follow-up: continue
-/// the same engine between walks, then measure again.
+/// Sessions run the small-instance search: off by measurement, in all three forms.
+/// - Cluster walks with a fresh engine seed after each walk: at `--steps 6000` (seed 0, about
+///   2-4 CPU s) on the 11 challenge instances with n <= 20 above the best known and 12 unseen
+///   generated ones (10-20 points), it matched the plain engine on 22 and lost a point on one
+///   (`simple-polygon-exterior_20_92dcd467`, 21 vs 20).
+/// - Cluster walks with the engine continued between walks ([`CONTINUE_ENGINE`]): at
+///   `solve --steps 20000 --seed 0` (about 5 CPU s each) on the 50 challenge instances with
+///   n <= 20, 575 points against the plain engine's 576 (10 above the best known against 11),
+///   at the same CPU time: within run-to-run noise.
+/// - Seed-halving restarts ([`HALVING`]): at `--steps 20000`, seeds 0 and 1, on the same 50:
+///   575 and 575 against 576 and 575 (12 above the best known against 11 on both seeds); it
+///   reaches the best known on some instances the single run misses
+///   (`simple-polygon-exterior-20_20_0f96fb2c` 18 vs 20, `point-set_20_0c4009d9` 21 vs 22) and
+///   loses on others that need one long run (`simple-polygon-exterior_10_74050e4d` 8 vs 7);
+///   at `bench --time 5` on a loaded machine (fewer steps) 593 against 589.
 const SMALL_IN_SESSION: bool = false;
 
+/// With [`SMALL_IN_SESSION`], sessions on small instances restart with diverse seeds by
+/// successive halving ([`Halving`]) instead of the cluster walks.
+const HALVING: bool = true;
+/// The cluster-walk driver keeps its engine running between walks instead of restarting
+/// it with a new seed.
+const CONTINUE_ENGINE: bool = true;
 /// Engine steps of each normal-solver run before its best solution is handed to the
 /// cluster walk (the default of [`SmallOptions::steps`]).
 const ENGINE_ROUND_STEPS: u64 = 3000;
@@ -177,6 +192,13 @@ pub(crate) struct SmallDriver {
     steps: u64,
     /// Steps of the engines retired by restarts.
     retired: u64,
+    /// Engine step at which the current round ends (the engine continues between walks).
+    round_end: u64,
+    /// Steiner hash of the last state handed to a walk (the same state is not walked twice).
+    walked: Option<u64>,
+    /// Restarts with diverse seeds by successive halving (with [`HALVING`], instead of the
+    /// cluster walks).
+    halving: Option<Halving>,
 }
 
 impl SmallDriver {
@@ -199,12 +221,15 @@ impl SmallDriver {
             best: None,
             steps: 0,
             retired: 0,
+            round_end: ENGINE_ROUND_STEPS,
+            walked: None,
+            halving: HALVING.then(|| Halving::new(seed)),
         })
     }
 
     /// Steps done outside the current engine.
     pub(crate) fn steps(&self) -> u64 {
-        self.steps + self.retired
+        self.steps + self.retired + self.halving.as_ref().map_or(0, Halving::steps)
     }
 
     /// Steiner count of the best non-obtuse state the driver holds.
@@ -226,9 +251,26 @@ impl SmallDriver {
         }
     }
 
-    /// One unit of work: an engine step, a hand-off of the engine's best to a new walk, one
-    /// cluster of the walk, or a restart of the engine with the next seed.
+    /// One unit of work: an engine step, a hand-off of the engine's best to a new walk, or
+    /// one cluster of the walk. With [`CONTINUE_ENGINE`] the engine keeps running between
+    /// walks (a new round every [`ENGINE_ROUND_STEPS`] of its steps, walking its best only
+    /// if that changed); otherwise it restarts with the next seed after each walk.
     pub(crate) fn step(&mut self, engine: &mut Engine) {
+        if let Some(h) = &mut self.halving {
+            match h.step(&self.instance, engine) {
+                Some(e) => {
+                    if let Some(k) = e.best_feasible_steiner()
+                        && self.best.as_ref().is_none_or(|b| k < b.0)
+                        && let Some(sol) = e.best_solution()
+                    {
+                        self.best = Some((k, sol));
+                    }
+                }
+                // Every member finished: count a step so the session's budget runs out.
+                None => self.steps += 1,
+            }
+            return;
+        }
         if let Some((walk, cdt)) = &mut self.walk {
             self.steps += 1;
             let r = walk.step(&mut self.search, cdt);
@@ -238,12 +280,12 @@ impl SmallDriver {
             }
             if r == WalkStep::Done {
                 self.walk = None;
-                self.restart(engine);
+                self.end_round(engine);
             }
             return;
         }
         let feasible = engine.best_feasible_steiner().is_some();
-        let round_over = engine.steps() >= ENGINE_ROUND_STEPS || engine.finished();
+        let round_over = engine.steps() >= self.round_end || engine.finished();
         // Without any non-obtuse state yet, the engine keeps going: a restart would lose it.
         if !round_over || (!feasible && self.best.is_none() && !engine.finished()) {
             engine.step();
@@ -253,10 +295,12 @@ impl SmallDriver {
         let start = engine
             .best_solution()
             .filter(|_| feasible)
-            .and_then(|sol| cdt_from_solution(&self.instance, &sol).ok());
+            .and_then(|sol| cdt_from_solution(&self.instance, &sol).ok())
+            .filter(|c| self.walked != Some(c.steiner_hash()));
         match start {
             Some(cdt) => {
                 self.offer(&cdt);
+                self.walked = Some(cdt.steiner_hash());
                 let walk = Walk::new(
                     &cdt,
                     DRIVER_MAX_CLUSTER,
@@ -265,7 +309,18 @@ impl SmallDriver {
                 );
                 self.walk = Some((walk, cdt));
             }
-            None => self.restart(engine),
+            None => self.end_round(engine),
+        }
+    }
+
+    /// After a round: the next round of the same engine, or (if it finished, or without
+    /// [`CONTINUE_ENGINE`]) a fresh engine with the next seed.
+    fn end_round(&mut self, engine: &mut Engine) {
+        if CONTINUE_ENGINE && !engine.finished() {
+            self.round_end = engine.steps() + ENGINE_ROUND_STEPS;
+        } else {
+            self.restart(engine);
+            self.round_end = ENGINE_ROUND_STEPS;
         }
     }
 
