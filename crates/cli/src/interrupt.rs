@@ -129,13 +129,24 @@ impl StopClock for ThreadCpuClock {
     }
 }
 
+/// What a [`StopClock`] reads: its real time, or +∞ once a signal has arrived.
+fn unless_signalled(real_ms: f64) -> f64 {
+    if received().is_some() {
+        f64::INFINITY
+    } else {
+        real_ms
+    }
+}
+
+impl Clock for InterruptClock {
+    fn now_ms(&self) -> f64 {
+        unless_signalled(self.real_ms())
+    }
+}
+
 impl Clock for ThreadCpuClock {
     fn now_ms(&self) -> f64 {
-        if received().is_some() {
-            f64::INFINITY
-        } else {
-            self.real_ms()
-        }
+        unless_signalled(self.real_ms())
     }
 }
 
@@ -150,15 +161,5 @@ pub(crate) fn start_clock(kind: ClockKind) -> Box<dyn StopClock> {
     match kind {
         ClockKind::Wall => Box::new(InterruptClock::start()),
         ClockKind::Cpu => Box::new(ThreadCpuClock::start()),
-    }
-}
-
-impl Clock for InterruptClock {
-    fn now_ms(&self) -> f64 {
-        if received().is_some() {
-            f64::INFINITY
-        } else {
-            self.real_ms()
-        }
     }
 }

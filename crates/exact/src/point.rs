@@ -7,7 +7,7 @@ use std::hash::{Hash, Hasher};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{One, PrimInt, Signed, ToPrimitive, Zero};
 
 use crate::number::format_rational;
 
@@ -55,50 +55,38 @@ pub(crate) const HSMALL_LIMIT: i64 = 1 << 31;
 /// cannot overflow.
 const NORM_LIMIT: u128 = 1 << 126;
 
-/// gcd by the binary algorithm (no 128-bit division, which is a library call on wasm32);
-/// `gcd(0, b) = b`.
-pub(crate) fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    if a == 0 {
+/// gcd by the binary algorithm: no division, which for `u128` is a library call on wasm32;
+/// `gcd(0, b) = b`. Callers take `u64` where the values fit, because on wasm32 every `u128`
+/// shift and compare is a multi-word sequence.
+fn binary_gcd<T: PrimInt>(mut a: T, mut b: T) -> T {
+    if a.is_zero() {
         return b;
     }
-    if b == 0 {
+    if b.is_zero() {
         return a;
     }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
+    let shift = (a | b).trailing_zeros() as usize;
+    a = a >> a.trailing_zeros() as usize;
     loop {
-        b >>= b.trailing_zeros();
+        b = b >> b.trailing_zeros() as usize;
         if a > b {
             std::mem::swap(&mut a, &mut b);
         }
-        b -= a;
-        if b == 0 {
+        b = b - a;
+        if b.is_zero() {
             return a << shift;
         }
     }
 }
 
-/// [`gcd_u128`] on `u64`: on wasm32 every `u128` shift and compare is a multi-word sequence
-/// (and `u128` division a library call), so values that fit 64 bits take this one.
-pub(crate) fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
-    if a == 0 {
-        return b;
-    }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
-    }
+/// [`binary_gcd`] on `u128`.
+pub(crate) fn gcd_u128(a: u128, b: u128) -> u128 {
+    binary_gcd(a, b)
+}
+
+/// [`binary_gcd`] on `u64`.
+pub(crate) fn gcd_u64(a: u64, b: u64) -> u64 {
+    binary_gcd(a, b)
 }
 
 /// Integers of magnitude at most this convert to `f64` exactly (53-bit significand).
