@@ -15,10 +15,11 @@ OUT=solutions/best
 mkdir -p "$OUT/instances"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-# Our current kept ones take part, so a worse run never replaces a better file.
+# Our current kept ones take part, first, so a worse run never replaces a better file and a
+# tie keeps the file we have (nonobtuse best keeps the first of equal counts).
 kept=()
 compgen -G "$OUT/*.solution.json" > /dev/null && kept=("$OUT")
-"$BIN" best "$@" "${kept[@]}" --instances "$INST" -o "$tmp/merged" > "$tmp/table" || true
+"$BIN" best "${kept[@]}" "$@" --instances "$INST" -o "$tmp/merged" > "$tmp/table" || true
 [[ -f "$OUT/best_known.csv" ]] || head -1 "$CSV" > "$OUT/best_known.csv"
 for f in "$tmp"/merged/*.solution.json; do
   uid="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["instance_uid"])' "$f")"
