@@ -3,8 +3,9 @@
 use std::cmp::Ordering;
 use std::fmt;
 use std::hash::{Hash, Hasher};
+use std::sync::{Arc, OnceLock};
 
-use num_bigint::BigInt;
+use num_bigint::{BigInt, Sign};
 use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, PrimInt, Signed, ToPrimitive, Zero};
@@ -17,28 +18,41 @@ const SMALL_LIMIT: i64 = 1 << 61;
 
 /// An exact point with rational coordinates.
 ///
-/// Besides `x` and `y` it caches what the predicates need: an f64 approximation (with a flag
-/// saying whether its relative error is bounded, i.e. no overflow or underflow), the
-/// homogeneous form `(X, Y, W)` with `x = X/W`, `y = Y/W`, `W > 0`, and an `i64` pair when
-/// both coordinates are small integers. Equality, hashing and ordering use the exact value.
+/// A point is *short* when its canonical homogeneous form `(X, Y, W)` (`x = X/W`, `y = Y/W`,
+/// `W > 0`, gcd 1) has entries below [`HMID_LIMIT`]: most Steiner points. A short point keeps
+/// that form and its reduced coordinates inline as machine integers, and builds the
+/// big-integer forms ([`Point::x`], [`Point::y`], [`Point::homogeneous`]) only when asked
+/// (each in a cell shared by clones), so constructing, cloning, comparing and hashing it
+/// allocate nothing. A long point holds both big forms from the start. Either way it caches
+/// what the predicates need: an f64 approximation (with a flag saying whether its relative
+/// error is bounded, i.e. no overflow or underflow), the size in bits, and which
+/// machine-integer stages apply. Equality, hashing and ordering use the exact value.
 #[derive(Clone)]
 pub struct Point {
-    x: BigRational,
-    y: BigRational,
-    pub(crate) hx: BigInt,
-    pub(crate) hy: BigInt,
-    pub(crate) hw: BigInt,
     pub(crate) approx: [f64; 2],
-    pub(crate) filter_ok: bool,
-    pub(crate) small: Option<[i64; 2]>,
-    /// `(X, Y, W)` when each is below [`HSMALL_LIMIT`] in magnitude: rational points with
-    /// short coordinates (most Steiner points) then take machine-integer exact stages.
-    pub(crate) hsmall: Option<[i64; 3]>,
-    /// `(X, Y, W)` when each is below [`HMID_LIMIT`] in magnitude (a superset of `hsmall`):
-    /// the dot-product sign and the order then take exact `i128` differences instead of big
-    /// integers.
-    pub(crate) hmid: Option<[i64; 3]>,
+    /// The canonical `(X, Y, W)` when short (else zeros).
+    h: [i64; 3],
+    /// The reduced coordinates `[x numerator, x denominator, y numerator, y denominator]`
+    /// (denominators positive) when short (else zeros).
+    r: [i64; 4],
+    /// [`Point::bit_size`].
+    bits: u64,
+    /// [`FILTER_OK`], [`SHORT`], [`HSMALL`], [`SMALL`].
+    flags: u8,
+    /// `[x, y]`; always filled for a long point.
+    rat: OnceLock<Arc<[BigRational; 2]>>,
+    /// `[X, Y, W]`; always filled for a long point.
+    hom: OnceLock<Arc<[BigInt; 3]>>,
 }
+
+/// The f64 image has a bounded relative error (no overflow or underflow).
+const FILTER_OK: u8 = 1;
+/// Short: `h` and `r` hold the point; entries of `h` are below [`HMID_LIMIT`].
+const SHORT: u8 = 2;
+/// Short with entries of `h` below [`HSMALL_LIMIT`].
+const HSMALL: u8 = 4;
+/// An integer point (`W = 1`) with coordinates below [`SMALL_LIMIT`].
+const SMALL: u8 = 8;
 
 /// Homogeneous coordinates below this magnitude take the `i128` stages of [`Point`]'s order
 /// and of the dot-product sign: a product of two is below 2^124, a difference of two such
@@ -114,6 +128,38 @@ fn approx_of(r: &BigRational) -> (f64, bool) {
     (f, ok)
 }
 
+/// `BigInt::bits` of `v`.
+fn bits_i64(v: i64) -> u64 {
+    u64::from(64 - v.unsigned_abs().leading_zeros())
+}
+
+/// Feeds `state` exactly what `BigInt::from(v).hash(state)` feeds it (num-bigint 0.4: the
+/// sign, then the magnitude's digits as a slice; `u64` digits on 64-bit targets, `u32`
+/// elsewhere), so short and long points hash alike and hashes do not change with the form.
+fn hash_i64<H: Hasher>(v: i64, state: &mut H) {
+    let sign = match v.cmp(&0) {
+        Ordering::Less => Sign::Minus,
+        Ordering::Equal => Sign::NoSign,
+        Ordering::Greater => Sign::Plus,
+    };
+    sign.hash(state);
+    if v == 0 {
+        return;
+    }
+    let m = v.unsigned_abs();
+    #[cfg(target_pointer_width = "64")]
+    [m].hash(state);
+    #[cfg(not(target_pointer_width = "64"))]
+    {
+        let (lo, hi) = (m as u32, (m >> 32) as u32);
+        if hi == 0 {
+            [lo].hash(state);
+        } else {
+            [lo, hi].hash(state);
+        }
+    }
+}
+
 impl Point {
     /// A point from exact coordinates.
     pub fn new(x: BigRational, y: BigRational) -> Point {
@@ -126,9 +172,30 @@ impl Point {
         ) && dx > 0
             && dy > 0
         {
-            // |parts| < 2^63, so every value below stays under 2^126.
+            // W = lcm(dx, dy), X = nx·(W/dx), Y = ny·(W/dy): canonical because the
+            // coordinates are reduced. In i64 while it fits, else i128 (below 2^126).
+            let g = gcd_u64(dx as u64, dy as u64) as i64;
+            if let Some(hw) = (dx / g).checked_mul(dy)
+                && let Some(hx) = nx.checked_mul(hw / dx)
+                && let Some(hy) = ny.checked_mul(hw / dy)
+            {
+                let (r, h) = ([nx, dx, ny, dy], [hx, hy, hw]);
+                if let Some(flags) = short_flags(h) {
+                    let approx = match (approx_small(nx, dx), approx_small(ny, dy)) {
+                        (Some(fx), Some(fy)) => ([fx, fy], FILTER_OK),
+                        _ => {
+                            let ((fx, okx), (fy, oky)) = (approx_of(&x), approx_of(&y));
+                            ([fx, fy], if okx && oky { FILTER_OK } else { 0 })
+                        }
+                    };
+                    let p = Point::short(h, r, approx.0, flags | approx.1);
+                    let _ = p.rat.set(Arc::new([x, y]));
+                    return p;
+                }
+                return Point::from_parts(x, y, hx.into(), hy.into(), hw.into());
+            }
             let (nx, dx, ny, dy) = (nx as i128, dx as i128, ny as i128, dy as i128);
-            let g = gcd_u128(dx as u128, dy as u128) as i128;
+            let g = g as i128;
             let hw = dx / g * dy;
             let (hx, hy) = (nx * (hw / dx), ny * (hw / dy));
             return Point::from_parts(x, y, big(hx), big(hy), big(hw));
@@ -139,41 +206,48 @@ impl Point {
         Point::from_parts(x, y, hx, hy, hw)
     }
 
+    /// A short point from its canonical form, reduced coordinates, f64 image and flags;
+    /// the big forms stay unbuilt.
+    fn short(h: [i64; 3], r: [i64; 4], approx: [f64; 2], flags: u8) -> Point {
+        Point {
+            approx,
+            h,
+            r,
+            bits: r.iter().map(|&v| bits_i64(v)).sum(),
+            flags,
+            rat: OnceLock::new(),
+            hom: OnceLock::new(),
+        }
+    }
+
     /// Assembles a point from its reduced coordinates and canonical homogeneous form,
     /// filling in the caches the predicates use.
     fn from_parts(x: BigRational, y: BigRational, hx: BigInt, hy: BigInt, hw: BigInt) -> Point {
         let (fx, okx) = approx_of(&x);
         let (fy, oky) = approx_of(&y);
-        let small = if hw.is_one() {
-            match (hx.to_i64(), hy.to_i64()) {
-                (Some(a), Some(b)) if a.abs() < SMALL_LIMIT && b.abs() < SMALL_LIMIT => {
-                    Some([a, b])
-                }
-                _ => None,
+        let filter = if okx && oky { FILTER_OK } else { 0 };
+        let short = match (hx.to_i64(), hy.to_i64(), hw.to_i64()) {
+            (Some(a), Some(b), Some(c)) => short_flags([a, b, c]).map(|f| ([a, b, c], f)),
+            _ => None,
+        };
+        let (h, r, flags) = match short {
+            Some((h, f)) => {
+                // |reduced parts| <= |X|, W: they fit too.
+                let part = |v: &BigInt| v.to_i64().expect("reduced parts of a short point");
+                let r = [x.numer(), x.denom(), y.numer(), y.denom()].map(part);
+                (h, r, f | filter)
             }
-        } else {
-            None
+            None => ([0; 3], [0; 4], filter),
         };
-        let below = |h: [i64; 3], limit: i64| {
-            (h[0].abs() < limit && h[1].abs() < limit && h[2] < limit).then_some(h)
-        };
-        let (hsmall, hmid) = match (hx.to_i64(), hy.to_i64(), hw.to_i64()) {
-            (Some(a), Some(b), Some(c)) => {
-                (below([a, b, c], HSMALL_LIMIT), below([a, b, c], HMID_LIMIT))
-            }
-            _ => (None, None),
-        };
+        let bits = crate::number::bit_size(&x) + crate::number::bit_size(&y);
         Point {
-            x,
-            y,
-            hx,
-            hy,
-            hw,
             approx: [fx, fy],
-            filter_ok: okx && oky,
-            small,
-            hsmall,
-            hmid,
+            h,
+            r,
+            bits,
+            flags,
+            rat: OnceLock::from(Arc::new([x, y])),
+            hom: OnceLock::from(Arc::new([hx, hy, hw])),
         }
     }
 
@@ -207,6 +281,21 @@ impl Point {
         Some(Point::from_parts(rx, ry, hx, hy, hw))
     }
 
+    /// [`Point::from_homogeneous`] on `i128` entries: the machine-integer reductions when
+    /// they fit, without building big integers first; the same point.
+    pub fn from_homogeneous_i128(x: i128, y: i128, w: i128) -> Option<Point> {
+        if w == 0 {
+            return None;
+        }
+        let (x, y, w) = match (x.unsigned_abs(), y.unsigned_abs(), w.unsigned_abs()) {
+            (a, b, c) if a < NORM_LIMIT && b < NORM_LIMIT && c < NORM_LIMIT => {
+                if w < 0 { (-x, -y, -w) } else { (x, y, w) }
+            }
+            _ => return Point::from_homogeneous(big(x), big(y), big(w)),
+        };
+        Some(Point::from_homogeneous_small(x, y, w))
+    }
+
     /// [`Point::from_homogeneous`] for `w > 0` and magnitudes below [`NORM_LIMIT`]: the same
     /// reductions in machine integers, so the result is the same canonical point.
     fn from_homogeneous_small(x: i128, y: i128, w: i128) -> Point {
@@ -232,55 +321,104 @@ impl Point {
         let (rxn, rxd, ryn, ryd) = (x / gx, w / gx, y / gy, w / gy);
         let g = gcd_u64(gx as u64, gy as u64) as i64;
         let (hx, hy, hw) = (x / g, y / g, w / g);
-        let rx = BigRational::new_raw(rxn.into(), rxd.into());
-        let ry = BigRational::new_raw(ryn.into(), ryd.into());
-        match (approx_small(rxn, rxd), approx_small(ryn, ryd)) {
-            (Some(fx), Some(fy)) => Point::from_parts_i64(rx, ry, [hx, hy, hw], [fx, fy]),
-            _ => Point::from_parts(rx, ry, hx.into(), hy.into(), hw.into()),
-        }
-    }
-
-    /// [`Point::from_parts`] for a canonical form in `i64` whose coordinates converted to
-    /// `approx` exactly as [`approx_of`] would (see [`approx_small`]): the same caches,
-    /// without the big-integer round trips.
-    fn from_parts_i64(
-        x: BigRational,
-        y: BigRational,
-        [hx, hy, hw]: [i64; 3],
-        approx: [f64; 2],
-    ) -> Point {
-        let small =
-            (hw == 1 && hx.abs() < SMALL_LIMIT && hy.abs() < SMALL_LIMIT).then_some([hx, hy]);
-        let below = |limit: i64| {
-            (hx.abs() < limit && hy.abs() < limit && hw < limit).then_some([hx, hy, hw])
-        };
         // |coordinates| <= 2^53 with denominators <= 2^53: a nonzero value lies in
         // [2^-53, 2^53], inside the (1e-250, 1e250) range `approx_of` accepts.
-        Point {
-            x,
-            y,
-            hx: hx.into(),
-            hy: hy.into(),
-            hw: hw.into(),
-            approx,
-            filter_ok: true,
-            small,
-            hsmall: below(HSMALL_LIMIT),
-            hmid: below(HMID_LIMIT),
+        if let (Some(fx), Some(fy), Some(flags)) = (
+            approx_small(rxn, rxd),
+            approx_small(ryn, ryd),
+            short_flags([hx, hy, hw]),
+        ) {
+            return Point::short(
+                [hx, hy, hw],
+                [rxn, rxd, ryn, ryd],
+                [fx, fy],
+                flags | FILTER_OK,
+            );
         }
+        let rx = BigRational::new_raw(rxn.into(), rxd.into());
+        let ry = BigRational::new_raw(ryn.into(), ryd.into());
+        Point::from_parts(rx, ry, hx.into(), hy.into(), hw.into())
+    }
+
+    /// A point from two fractions of machine integers, `(xn / xd, yn / yd)` (any signs, not
+    /// necessarily reduced); `None` when a denominator is zero. The same point as
+    /// [`Point::new`] on the two rationals, without building them when it is short.
+    pub fn from_ratios(xn: i64, xd: i64, yn: i64, yd: i64) -> Option<Point> {
+        if xd == 0 || yd == 0 {
+            return None;
+        }
+        // (xn·yd, yn·xd) / (xd·yd): below 2^126, exactly what `from_homogeneous` reduces.
+        let (xn, xd, yn, yd) = (i128::from(xn), i128::from(xd), i128::from(yn), i128::from(yd));
+        Point::from_homogeneous_i128(xn * yd, yn * xd, xd * yd)
     }
 
     /// The homogeneous form `(X, Y, W)`: `x = X / W`, `y = Y / W`, `W > 0`, gcd 1.
     pub fn homogeneous(&self) -> (&BigInt, &BigInt, &BigInt) {
-        (&self.hx, &self.hy, &self.hw)
+        let [x, y, w] = &**self.hom();
+        (x, y, w)
+    }
+
+    /// The big-integer homogeneous form, built on first use for a short point.
+    fn hom(&self) -> &Arc<[BigInt; 3]> {
+        self.hom
+            .get_or_init(|| Arc::new(self.h.map(BigInt::from)))
+    }
+
+    /// The exact coordinates, built on first use for a short point.
+    fn rat(&self) -> &Arc<[BigRational; 2]> {
+        self.rat.get_or_init(|| {
+            let [xn, xd, yn, yd] = self.r.map(BigInt::from);
+            Arc::new([BigRational::new_raw(xn, xd), BigRational::new_raw(yn, yd)])
+        })
+    }
+
+    pub(crate) fn hx(&self) -> &BigInt {
+        &self.hom()[0]
+    }
+
+    pub(crate) fn hy(&self) -> &BigInt {
+        &self.hom()[1]
+    }
+
+    pub(crate) fn hw(&self) -> &BigInt {
+        &self.hom()[2]
+    }
+
+    /// The f64 image has a bounded relative error.
+    #[inline]
+    pub(crate) fn filter_ok(&self) -> bool {
+        self.flags & FILTER_OK != 0
+    }
+
+    /// `(X, Y)` when the point is an integer point with coordinates below 2^61.
+    #[inline]
+    pub(crate) fn small(&self) -> Option<[i64; 2]> {
+        (self.flags & SMALL != 0).then_some([self.h[0], self.h[1]])
+    }
+
+    /// `(X, Y, W)` when each is below [`HSMALL_LIMIT`] in magnitude: rational points with
+    /// short coordinates (most Steiner points) then take machine-integer exact stages.
+    #[inline]
+    pub(crate) fn hsmall(&self) -> Option<[i64; 3]> {
+        (self.flags & HSMALL != 0).then_some(self.h)
+    }
+
+    /// `(X, Y, W)` when each is below [`HMID_LIMIT`] in magnitude (a superset of `hsmall`):
+    /// the dot-product sign and the order then take exact `i128` differences instead of big
+    /// integers.
+    #[inline]
+    pub(crate) fn hmid(&self) -> Option<[i64; 3]> {
+        (self.flags & SHORT != 0).then_some(self.h)
+    }
+
+    /// `(X, Y, W)` as machine integers when the point is short (entries below 2^62).
+    pub fn homogeneous_i64(&self) -> Option<[i64; 3]> {
+        self.hmid()
     }
 
     /// A point with integer coordinates.
     pub fn from_i64(x: i64, y: i64) -> Point {
-        Point::new(
-            BigRational::from_integer(x.into()),
-            BigRational::from_integer(y.into()),
-        )
+        Point::from_ratios(x, 1, y, 1).expect("unit denominators")
     }
 
     /// A point with big-integer coordinates.
@@ -290,12 +428,12 @@ impl Point {
 
     /// The exact x coordinate.
     pub fn x(&self) -> &BigRational {
-        &self.x
+        &self.rat()[0]
     }
 
     /// The exact y coordinate.
     pub fn y(&self) -> &BigRational {
-        &self.y
+        &self.rat()[1]
     }
 
     /// A floating-point approximation, for drawing and heuristics only.
@@ -305,37 +443,52 @@ impl Point {
 
     /// Both coordinates are integers.
     pub fn is_integral(&self) -> bool {
-        self.hw.is_one()
+        if self.flags & SHORT != 0 {
+            self.h[2] == 1
+        } else {
+            self.hw().is_one()
+        }
     }
 
     /// Bits of all numerators and denominators: a size measure (smaller is simpler).
     pub fn bit_size(&self) -> u64 {
-        crate::number::bit_size(&self.x) + crate::number::bit_size(&self.y)
+        self.bits
     }
 
     /// The midpoint of `a` and `b`.
     pub fn midpoint(a: &Point, b: &Point) -> Point {
-        let x = &a.hx * &b.hw + &b.hx * &a.hw;
-        let y = &a.hy * &b.hw + &b.hy * &a.hw;
-        let w = BigInt::from(2) * &a.hw * &b.hw;
+        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (a.hsmall(), b.hsmall()) {
+            // Products of entries below 2^31 are below 2^62, their sums below 2^63.
+            let (x, y, w) = (ax * bw + bx * aw, ay * bw + by * aw, 2 * aw * bw);
+            return Point::from_homogeneous_i64(x, y, w);
+        }
+        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (a.hmid(), b.hmid()) {
+            // Products of entries below 2^62 are below 2^124, their sums below 2^126.
+            let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
+            let (x, y, w) = (m(ax, bw) + m(bx, aw), m(ay, bw) + m(by, aw), 2 * m(aw, bw));
+            return Point::from_homogeneous_small(x, y, w);
+        }
+        let x = a.hx() * b.hw() + b.hx() * a.hw();
+        let y = a.hy() * b.hw() + b.hy() * a.hw();
+        let w = BigInt::from(2) * a.hw() * b.hw();
         Point::from_homogeneous(x, y, w).expect("positive weights")
     }
 
     /// `a + t (b - a)`.
     pub fn lerp(a: &Point, b: &Point, t: &BigRational) -> Point {
-        Point::new(&a.x + t * (&b.x - &a.x), &a.y + t * (&b.y - &a.y))
+        Point::new(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y()))
     }
 
     /// The parameter `t` of the orthogonal projection of `p` onto the line through `a` and `b`
     /// (`a + t (b - a)`); `None` when `a == b`.
     pub fn projection_parameter(p: &Point, a: &Point, b: &Point) -> Option<BigRational> {
-        let dx = &b.x - &a.x;
-        let dy = &b.y - &a.y;
+        let dx = b.x() - a.x();
+        let dy = b.y() - a.y();
         let len2 = &dx * &dx + &dy * &dy;
         if len2.is_zero() {
             return None;
         }
-        Some(((&p.x - &a.x) * &dx + (&p.y - &a.y) * &dy) / len2)
+        Some(((p.x() - a.x()) * &dx + (p.y() - a.y()) * &dy) / len2)
     }
 
     /// The foot of the perpendicular from `p` onto the line through `a` and `b`.
@@ -351,27 +504,27 @@ impl Point {
     /// In homogeneous integers, with d = (b − a)·Wa·Wb and e = (p − a)·Wp·Wa:
     /// t = (e·d)·Wb / ((d·d)·Wp) and foot = (A·(d·d)·Wp + (e·d)·d) / (Wa·(d·d)·Wp).
     fn foot_where(p: &Point, a: &Point, b: &Point, strict: bool) -> Option<Point> {
-        if let (Some(ph), Some(ah), Some(bh)) = (p.hsmall, a.hsmall, b.hsmall)
+        if let (Some(ph), Some(ah), Some(bh)) = (p.hsmall(), a.hsmall(), b.hsmall())
             && let Some(r) = Point::foot_small(ph, ah, bh, strict)
         {
             return r;
         }
-        let dx = &b.hx * &a.hw - &a.hx * &b.hw;
-        let dy = &b.hy * &a.hw - &a.hy * &b.hw;
+        let dx = b.hx() * a.hw() - a.hx() * b.hw();
+        let dy = b.hy() * a.hw() - a.hy() * b.hw();
         let dd = &dx * &dx + &dy * &dy;
         if dd.is_zero() {
             return None;
         }
-        let ex = &p.hx * &a.hw - &a.hx * &p.hw;
-        let ey = &p.hy * &a.hw - &a.hy * &p.hw;
+        let ex = p.hx() * a.hw() - a.hx() * p.hw();
+        let ey = p.hy() * a.hw() - a.hy() * p.hw();
         let ed = &ex * &dx + &ey * &dy;
-        let ddw = &dd * &p.hw;
-        if strict && (!ed.is_positive() || &ed * &b.hw >= ddw) {
+        let ddw = &dd * p.hw();
+        if strict && (!ed.is_positive() || &ed * b.hw() >= ddw) {
             return None;
         }
-        let x = &a.hx * &ddw + &ed * &dx;
-        let y = &a.hy * &ddw + &ed * &dy;
-        Point::from_homogeneous(x, y, &a.hw * &ddw)
+        let x = a.hx() * &ddw + &ed * &dx;
+        let y = a.hy() * &ddw + &ed * &dy;
+        Point::from_homogeneous(x, y, a.hw() * &ddw)
     }
 
     /// [`Point::foot_where`] in `i128` for entries below 2^31; `None` when an intermediate
@@ -400,13 +553,13 @@ impl Point {
         let x = w(ax).checked_mul(ddw)?.checked_add(ed.checked_mul(dx)?)?;
         let y = w(ay).checked_mul(ddw)?.checked_add(ed.checked_mul(dy)?)?;
         let hw = w(aw).checked_mul(ddw)?;
-        Some(Point::from_homogeneous(big(x), big(y), big(hw)))
+        Some(Point::from_homogeneous_i128(x, y, hw))
     }
 
     /// Squared Euclidean distance, exactly.
     pub fn distance2(a: &Point, b: &Point) -> BigRational {
-        let dx = &a.x - &b.x;
-        let dy = &a.y - &b.y;
+        let dx = a.x() - b.x();
+        let dy = a.y() - b.y();
         &dx * &dx + &dy * &dy
     }
 
@@ -419,8 +572,31 @@ impl Point {
 
     /// The point with the largest absolute coordinate value is below 2^bits.
     pub fn fits_bits(&self, bits: u64) -> bool {
-        self.hx.bits() <= bits && self.hy.bits() <= bits && self.hw.bits() <= bits
+        if self.flags & SHORT != 0 {
+            return self.h.iter().all(|&v| bits_i64(v) <= bits);
+        }
+        self.hx().bits() <= bits && self.hy().bits() <= bits && self.hw().bits() <= bits
     }
+}
+
+/// The flags of a canonical form `h` (`W > 0`) whose entries are all below [`HMID_LIMIT`],
+/// or `None` when it is not short.
+fn short_flags([x, y, w]: [i64; 3]) -> Option<u8> {
+    let below = |limit: i64| {
+        let l = limit as u64;
+        x.unsigned_abs() < l && y.unsigned_abs() < l && w.unsigned_abs() < l
+    };
+    if !below(HMID_LIMIT) {
+        return None;
+    }
+    let mut f = SHORT;
+    if below(HSMALL_LIMIT) {
+        f |= HSMALL;
+    }
+    if w == 1 && x.unsigned_abs() < SMALL_LIMIT as u64 && y.unsigned_abs() < SMALL_LIMIT as u64 {
+        f |= SMALL;
+    }
+    Some(f)
 }
 
 impl PartialEq for Point {
@@ -432,9 +608,9 @@ impl PartialEq for Point {
         if bits(self) != bits(other) {
             return false;
         }
-        match (self.hsmall, other.hsmall) {
+        match (self.hmid(), other.hmid()) {
             (Some(a), Some(b)) => a == b,
-            (None, None) => self.hw == other.hw && self.hx == other.hx && self.hy == other.hy,
+            (None, None) => self.hom() == other.hom(),
             _ => false, // canonical forms of different sizes
         }
     }
@@ -445,11 +621,19 @@ impl Hash for Point {
     fn hash<H: Hasher>(&self, state: &mut H) {
         // Not `BigRational::hash`: it recurses over the continued fraction, one stack frame
         // per term, and overflows the stack on long coordinates. The reduced numerator and
-        // positive denominator are canonical, so hashing them agrees with `Eq`.
-        self.x.numer().hash(state);
-        self.x.denom().hash(state);
-        self.y.numer().hash(state);
-        self.y.denom().hash(state);
+        // positive denominator are canonical, so hashing them agrees with `Eq`; a short
+        // point feeds the same words its big integers would.
+        if self.flags & SHORT != 0 {
+            for v in self.r {
+                hash_i64(v, state);
+            }
+            return;
+        }
+        let [x, y] = &**self.rat();
+        x.numer().hash(state);
+        x.denom().hash(state);
+        y.numer().hash(state);
+        y.denom().hash(state);
     }
 }
 
@@ -462,25 +646,26 @@ impl Ord for Point {
     /// Lexicographic: by x, then by y.
     fn cmp(&self, other: &Point) -> Ordering {
         // X1/W1 against X2/W2 with W > 0: compare X1·W2 with X2·W1.
-        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (self.hsmall, other.hsmall) {
+        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (self.hsmall(), other.hsmall()) {
             // Products of two entries below 2^31 fit i64.
             return (ax * bw)
                 .cmp(&(bx * aw))
                 .then_with(|| (ay * bw).cmp(&(by * aw)));
         }
-        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (self.hmid, other.hmid) {
+        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (self.hmid(), other.hmid()) {
             // Products of two entries below 2^62 fit i128.
             let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
             return m(ax, bw)
                 .cmp(&m(bx, aw))
                 .then_with(|| m(ay, bw).cmp(&m(by, aw)));
         }
-        if self.hw == other.hw {
-            return self.hx.cmp(&other.hx).then_with(|| self.hy.cmp(&other.hy));
+        let ([ax, ay, aw], [bx, by, bw]) = (&**self.hom(), &**other.hom());
+        if aw == bw {
+            return ax.cmp(bx).then_with(|| ay.cmp(by));
         }
-        (&self.hx * &other.hw)
-            .cmp(&(&other.hx * &self.hw))
-            .then_with(|| (&self.hy * &other.hw).cmp(&(&other.hy * &self.hw)))
+        (ax * bw)
+            .cmp(&(bx * aw))
+            .then_with(|| (ay * bw).cmp(&(by * aw)))
     }
 }
 
@@ -489,8 +674,8 @@ impl fmt::Debug for Point {
         write!(
             f,
             "({}, {})",
-            format_rational(&self.x),
-            format_rational(&self.y)
+            format_rational(self.x()),
+            format_rational(self.y())
         )
     }
 }
@@ -502,8 +687,8 @@ impl fmt::Display for Point {
         write!(
             f,
             "({}, {})",
-            format_rational(&self.x),
-            format_rational(&self.y)
+            format_rational(self.x()),
+            format_rational(self.y())
         )?;
         if !self.is_integral() {
             write!(f, " ≈ ({:.6}, {:.6})", self.approx[0], self.approx[1])?;
@@ -515,6 +700,7 @@ impl fmt::Display for Point {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
     use std::collections::hash_map::DefaultHasher;
 
     /// F(k+1)/F(k) has a continued fraction of k ones: the worst case for recursive hashing.
@@ -574,6 +760,141 @@ mod tests {
             }
         }
         assert_eq!(Point::foot(&pts[1], &pts[0], &pts[0]), None);
+    }
+
+    /// Records every call a `Hash` impl makes, so two impls can be compared call for call
+    /// (then they agree under every hasher).
+    #[derive(Default, PartialEq, Debug)]
+    struct Log(Vec<(&'static str, Vec<u8>)>);
+    impl Hasher for Log {
+        fn finish(&self) -> u64 {
+            0
+        }
+        fn write(&mut self, b: &[u8]) {
+            self.0.push(("bytes", b.to_vec()));
+        }
+        fn write_u8(&mut self, v: u8) {
+            self.0.push(("u8", v.to_le_bytes().to_vec()));
+        }
+        fn write_u16(&mut self, v: u16) {
+            self.0.push(("u16", v.to_le_bytes().to_vec()));
+        }
+        fn write_u32(&mut self, v: u32) {
+            self.0.push(("u32", v.to_le_bytes().to_vec()));
+        }
+        fn write_u64(&mut self, v: u64) {
+            self.0.push(("u64", v.to_le_bytes().to_vec()));
+        }
+        fn write_u128(&mut self, v: u128) {
+            self.0.push(("u128", v.to_le_bytes().to_vec()));
+        }
+        fn write_usize(&mut self, v: usize) {
+            self.0.push(("usize", v.to_le_bytes().to_vec()));
+        }
+        fn write_i8(&mut self, v: i8) {
+            self.0.push(("i8", v.to_le_bytes().to_vec()));
+        }
+        fn write_i16(&mut self, v: i16) {
+            self.0.push(("i16", v.to_le_bytes().to_vec()));
+        }
+        fn write_i32(&mut self, v: i32) {
+            self.0.push(("i32", v.to_le_bytes().to_vec()));
+        }
+        fn write_i64(&mut self, v: i64) {
+            self.0.push(("i64", v.to_le_bytes().to_vec()));
+        }
+        fn write_i128(&mut self, v: i128) {
+            self.0.push(("i128", v.to_le_bytes().to_vec()));
+        }
+        fn write_isize(&mut self, v: isize) {
+            self.0.push(("isize", v.to_le_bytes().to_vec()));
+        }
+    }
+
+    fn log_of(f: impl FnOnce(&mut Log)) -> Log {
+        let mut log = Log::default();
+        f(&mut log);
+        log
+    }
+
+    /// What hashing the big-integer coordinates feeds a hasher (the definition).
+    fn big_hash_log(p: &Point) -> Log {
+        log_of(|h| {
+            p.x().numer().hash(h);
+            p.x().denom().hash(h);
+            p.y().numer().hash(h);
+            p.y().denom().hash(h);
+        })
+    }
+
+    #[test]
+    fn machine_integers_hash_like_big_integers() {
+        let mut vals = vec![0, 1, -1, 2, i64::MAX, i64::MIN, i64::MIN + 1];
+        for k in 0..63 {
+            vals.extend([1i64 << k, -(1i64 << k), (1i64 << k) - 1, -(1i64 << k) + 1]);
+        }
+        for v in vals {
+            let ours = log_of(|h| hash_i64(v, h));
+            assert_eq!(ours, log_of(|h| BigInt::from(v).hash(h)), "{v}");
+        }
+    }
+
+    /// Short (machine-integer) and long parts, signs mixed, denominators possibly zero.
+    fn part() -> impl Strategy<Value = i64> {
+        prop_oneof![
+            -50i64..50,
+            -(1i64 << 31)..(1i64 << 31),
+            any::<i64>(),
+            (any::<i64>(), 0u32..63).prop_map(|(v, s)| v >> s),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn short_points_match_their_big_forms(xn in part(), xd in part(), yn in part(), yd in part()) {
+            // `from_ratios` builds no big integers for short points; every lazily built form,
+            // the hash, the size and the caches must be what the rationals give.
+            prop_assume!(xd != 0 && yd != 0);
+            let (x, y) = (BigRational::new(xn.into(), xd.into()), BigRational::new(yn.into(), yd.into()));
+            let p = Point::from_ratios(xn, xd, yn, yd).expect("nonzero denominators");
+            let r = Point::new(x.clone(), y.clone());
+            prop_assert!(p == r && p.cmp(&r) == Ordering::Equal);
+            prop_assert_eq!(p.approx.map(f64::to_bits), r.approx.map(f64::to_bits));
+            // The f64 image is num-rational's, whichever shortcut built it.
+            let ((fx, okx), (fy, oky)) = (approx_of(&x), approx_of(&y));
+            prop_assert_eq!(p.approx.map(f64::to_bits), [fx.to_bits(), fy.to_bits()]);
+            prop_assert_eq!(p.filter_ok(), okx && oky);
+            prop_assert_eq!((p.flags, p.h, p.r, p.bits), (r.flags, r.h, r.r, r.bits));
+            // Hash first, while `p`'s big forms are unbuilt (when it is short).
+            prop_assert_eq!(log_of(|h| p.hash(h)), big_hash_log(&r));
+            prop_assert_eq!(log_of(|h| r.hash(h)), big_hash_log(&r));
+            prop_assert_eq!(p.bit_size(), crate::number::bit_size(&x) + crate::number::bit_size(&y));
+            prop_assert_eq!(p.is_integral(), x.is_integer() && y.is_integer());
+            for bits in [0, 1, 31, 62, 63, 64, 65, 127] {
+                let (hx, hy, hw) = r.homogeneous();
+                prop_assert_eq!(p.fits_bits(bits), hx.bits() <= bits && hy.bits() <= bits && hw.bits() <= bits);
+            }
+            let c = p.clone();
+            prop_assert_eq!(c.x(), &x);
+            prop_assert_eq!(p.y(), &y);
+            prop_assert_eq!(p.homogeneous(), r.homogeneous());
+            prop_assert_eq!(c.homogeneous(), r.homogeneous());
+            let (hx, hy, hw) = r.homogeneous();
+            prop_assert_eq!(p.homogeneous_i64(), (r.flags & SHORT != 0).then(|| [hx, hy, hw].map(|v| v.to_i64().expect("short"))));
+        }
+
+        #[test]
+        fn midpoints_match_the_rationals(a in proptest::collection::vec(part(), 4), b in proptest::collection::vec(part(), 4)) {
+            // Both machine-integer stages (entries below 2^31 and 2^62) and the big one.
+            let d = |v: i64| if v == 0 { 1 } else { v };
+            let pa = Point::from_ratios(a[0], d(a[1]), a[2], d(a[3])).expect("nonzero");
+            let pb = Point::from_ratios(b[0], d(b[1]), b[2], d(b[3])).expect("nonzero");
+            let half = BigRational::new(1.into(), 2.into());
+            let m = Point::new((pa.x() + pb.x()) * &half, (pa.y() + pb.y()) * &half);
+            let got = Point::midpoint(&pa, &pb);
+            prop_assert_eq!(&got, &m);
+            prop_assert_eq!((got.flags, got.h, got.r, got.bits), (m.flags, m.h, m.r, m.bits));
+        }
     }
 
     #[test]

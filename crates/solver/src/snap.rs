@@ -29,19 +29,41 @@ pub fn rat(f: f64) -> Option<BigRational> {
 /// in floating point; `None` if the interval is empty or the numbers get too large. The
 /// result is exact; it lies in the interval up to float rounding (callers check exactly).
 pub fn simplest_f64(lo: f64, hi: f64) -> Option<(i128, i128)> {
+    match simplest_f64_in::<i64>(lo, hi) {
+        Ok(r) => r.map(|(p, q)| (p.into(), q.into())),
+        Err(Overflow) => simplest_f64_in::<i128>(lo, hi).ok().flatten(),
+    }
+}
+
+/// [`simplest_f64`] when its convergents fit `i64`: `Err` when they do not.
+fn simplest_f64_i64(lo: f64, hi: f64) -> Result<Option<(i64, i64)>, Overflow> {
+    simplest_f64_in::<i64>(lo, hi)
+}
+
+/// A convergent left the integer type.
+struct Overflow;
+
+/// The continued-fraction search of [`simplest_f64`] with convergents in `T`: `i64` first,
+/// because on wasm32 every `i128` product is a library call, and `i128` when that overflows
+/// (the float recursion is the same, so the answer is too).
+fn simplest_f64_in<T>(lo: f64, hi: f64) -> Result<Option<(T, T)>, Overflow>
+where
+    T: num_traits::PrimInt + num_traits::Signed + num_traits::NumCast,
+{
     if !(lo.is_finite() && hi.is_finite()) || lo > hi {
-        return None;
+        return Ok(None);
     }
     if lo <= 0.0 && hi >= 0.0 {
-        return Some((0, 1));
+        return Ok(Some((T::zero(), T::one())));
     }
     if hi < 0.0 {
-        return simplest_f64(-hi, -lo).map(|(p, q)| (-p, q));
+        return Ok(simplest_f64_in::<T>(-hi, -lo)?.map(|(p, q)| (-p, q)));
     }
     // 0 < lo <= hi. Convergents h/k of the continued fraction.
     let (mut lo, mut hi) = (lo, hi);
-    let (mut h0, mut h1): (i128, i128) = (0, 1);
-    let (mut k0, mut k1): (i128, i128) = (1, 0);
+    let (mut h0, mut h1) = (T::zero(), T::one());
+    let (mut k0, mut k1) = (T::one(), T::zero());
+    let step = |a: T, x1: T, x0: T| a.checked_mul(&x1)?.checked_add(&x0);
     for _ in 0..64 {
         let f = lo.floor();
         let a = if lo == f {
@@ -52,23 +74,24 @@ pub fn simplest_f64(lo: f64, hi: f64) -> Option<(i128, i128)> {
             f
         };
         if a > 1e15 {
-            return None;
+            return Ok(None);
         }
-        let ai = a as i128;
-        let h2 = ai.checked_mul(h1)?.checked_add(h0)?;
-        let k2 = ai.checked_mul(k1)?.checked_add(k0)?;
+        // 0 <= a <= 10^15 is an integer: exact in both types.
+        let ai: T = num_traits::cast(a).ok_or(Overflow)?;
+        let h2 = step(ai, h1, h0).ok_or(Overflow)?;
+        let k2 = step(ai, k1, k0).ok_or(Overflow)?;
         (h0, h1, k0, k1) = (h1, h2, k1, k2);
         if a != f || lo == f {
-            return Some((h1, k1));
+            return Ok(Some((h1, k1)));
         }
         // a = floor(lo) = floor(hi): recurse on the reciprocals of the fractional parts.
         let (nlo, nhi) = (1.0 / (hi - f), 1.0 / (lo - f));
         if !(nlo.is_finite() && nhi.is_finite()) {
-            return Some((h1, k1));
+            return Ok(Some((h1, k1)));
         }
         (lo, hi) = (nlo, nhi);
     }
-    None
+    Ok(None)
 }
 
 /// The simplest rational in `[v - r, v + r]` (r > 0).
@@ -85,6 +108,12 @@ pub fn simple_near(v: f64, r: f64) -> Option<BigRational> {
 pub fn snap(x: f64, y: f64, r: f64) -> Option<Point> {
     if r.is_nan() || r <= 0.0 || !r.is_finite() {
         return None;
+    }
+    // Usually both fractions are short: build the point from machine integers (no big
+    // rationals); `simple_near` would start with the same float search.
+    let short = |v: f64| simplest_f64_i64(v - r, v + r).ok().flatten();
+    if let (Some((xn, xd)), Some((yn, yd))) = (short(x), short(y)) {
+        return Point::from_ratios(xn, xd, yn, yd);
     }
     Some(Point::new(simple_near(x, r)?, simple_near(y, r)?))
 }
@@ -171,6 +200,39 @@ mod tests {
         assert!(s.bit_size() < 30);
         let c = inner_point(&p(0, 0), &p(9, 0), &p(0, 9));
         assert!(strictly_inside(&c, &p(0, 0), &p(9, 0), &p(0, 9)));
+    }
+
+    #[test]
+    fn snap_takes_the_same_point_on_its_short_path() {
+        // The machine-integer construction must give exactly the point of the two simplest
+        // rationals, also where one coordinate's float search gives up.
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for i in 0..4000 {
+            let scale = [1e-3, 1.0, 1e4, 1e9, 1e15][i % 5];
+            let (x, y) = ((next() - 0.5) * scale, (next() - 0.5) * scale);
+            let r = [1e-9, 1e-4, 0.01, 0.5, f64::EPSILON][i / 5 % 5] * scale.max(1.0);
+            // The i64 stage (or its fallback) agrees with the search in i128 alone.
+            let wide = |v: f64| simplest_f64_in::<i128>(v - r, v + r).ok().flatten();
+            assert_eq!(simplest_f64(x - r, x + r), wide(x), "{x} {r}");
+            let slow = simple_near(x, r).zip(simple_near(y, r)).map(|(a, b)| Point::new(a, b));
+            let fast = snap(x, y, r);
+            assert_eq!(fast, slow, "{x} {y} {r}");
+            if let (Some(f), Some(s)) = (&fast, &slow) {
+                assert_eq!(f.bit_size(), s.bit_size());
+                assert_eq!(f.to_f64(), s.to_f64());
+            }
+        }
+        let (v, r) = (1.0 + 2.0 * f64::EPSILON, f64::EPSILON);
+        assert_eq!(
+            snap(v, 0.25, r),
+            Some(Point::new(simple_near(v, r).unwrap(), simple_near(0.25, r).unwrap()))
+        );
     }
 
     #[test]

@@ -174,7 +174,7 @@ fn sum_of_products_sign(p: i128, q: i128, r: i128, s: i128) -> i8 {
 
 /// Sign of the cross product (b − a) × (c − a).
 fn orient_sign(a: &Point, b: &Point, c: &Point) -> i8 {
-    if a.filter_ok && b.filter_ok && c.filter_ok {
+    if a.filter_ok() && b.filter_ok() && c.filter_ok() {
         let [ax, ay] = a.approx;
         let [bx, by] = b.approx;
         let [cx, cy] = c.approx;
@@ -185,19 +185,19 @@ fn orient_sign(a: &Point, b: &Point, c: &Point) -> i8 {
             return s;
         }
     }
-    if let (Some([ax, ay]), Some([bx, by]), Some([cx, cy])) = (a.small, b.small, c.small) {
+    if let (Some([ax, ay]), Some([bx, by]), Some([cx, cy])) = (a.small(), b.small(), c.small()) {
         let (ax, ay, bx, by, cx, cy) = (
             ax as i128, ay as i128, bx as i128, by as i128, cx as i128, cy as i128,
         );
         return sign_i128((bx - ax) * (cy - ay) - (by - ay) * (cx - ax));
     }
-    if let (Some(pa), Some(pb), Some(pc)) = (a.hsmall, b.hsmall, c.hsmall) {
+    if let (Some(pa), Some(pb), Some(pc)) = (a.hsmall(), b.hsmall(), c.hsmall()) {
         return sign_i128(det3_small([pa, pb, pc]));
     }
     sign_big(&det3([
-        [&a.hx, &a.hy, &a.hw],
-        [&b.hx, &b.hy, &b.hw],
-        [&c.hx, &c.hy, &c.hw],
+        [a.hx(), a.hy(), a.hw()],
+        [b.hx(), b.hy(), b.hw()],
+        [c.hx(), c.hy(), c.hw()],
     ]))
 }
 
@@ -212,7 +212,7 @@ pub fn orient(a: &Point, b: &Point, c: &Point) -> Orientation {
 
 /// Sign of (a − b) · (c − b).
 fn dot_sign(a: &Point, b: &Point, c: &Point) -> i8 {
-    if a.filter_ok && b.filter_ok && c.filter_ok {
+    if a.filter_ok() && b.filter_ok() && c.filter_ok() {
         let [ax, ay] = a.approx;
         let [bx, by] = b.approx;
         let [cx, cy] = c.approx;
@@ -223,14 +223,14 @@ fn dot_sign(a: &Point, b: &Point, c: &Point) -> i8 {
             return s;
         }
     }
-    if let (Some([ax, ay]), Some([bx, by]), Some([cx, cy])) = (a.small, b.small, c.small) {
+    if let (Some([ax, ay]), Some([bx, by]), Some([cx, cy])) = (a.small(), b.small(), c.small()) {
         let (ax, ay, bx, by, cx, cy) = (
             ax as i128, ay as i128, bx as i128, by as i128, cx as i128, cy as i128,
         );
         return sign_i128((ax - bx) * (cx - bx) + (ay - by) * (cy - by));
     }
     if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) =
-        (a.hsmall, b.hsmall, c.hsmall)
+        (a.hsmall(), b.hsmall(), c.hsmall())
     {
         // Entries below 2^31: each difference of products fits i64, each product of two
         // differences is below 2^126.
@@ -238,17 +238,17 @@ fn dot_sign(a: &Point, b: &Point, c: &Point) -> i8 {
         let (vx, vy) = (cx * bw - bx * cw, cy * bw - by * cw);
         return sign_i128(ux as i128 * vx as i128 + uy as i128 * vy as i128);
     }
-    if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) = (a.hmid, b.hmid, c.hmid) {
+    if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) = (a.hmid(), b.hmid(), c.hmid()) {
         // Entries below 2^62: each difference of products is below 2^125, exact in i128.
         let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
         let (ux, uy) = (m(ax, bw) - m(bx, aw), m(ay, bw) - m(by, aw));
         let (vx, vy) = (m(cx, bw) - m(bx, cw), m(cy, bw) - m(by, cw));
         return sum_of_products_sign(ux, vx, uy, vy);
     }
-    let ux = &a.hx * &b.hw - &b.hx * &a.hw;
-    let uy = &a.hy * &b.hw - &b.hy * &a.hw;
-    let vx = &c.hx * &b.hw - &b.hx * &c.hw;
-    let vy = &c.hy * &b.hw - &b.hy * &c.hw;
+    let ux = a.hx() * b.hw() - b.hx() * a.hw();
+    let uy = a.hy() * b.hw() - b.hy() * a.hw();
+    let vx = c.hx() * b.hw() - b.hx() * c.hw();
+    let vy = c.hy() * b.hw() - b.hy() * c.hw();
     sign_big(&(ux * vx + uy * vy))
 }
 
@@ -278,7 +278,7 @@ const INCIRCLE_SMALL: i64 = 1 << 28;
 
 /// Sign of the lifted determinant; positive iff d is inside the circle of CCW (a, b, c).
 fn incircle_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
-    if a.filter_ok && b.filter_ok && c.filter_ok && d.filter_ok {
+    if a.filter_ok() && b.filter_ok() && c.filter_ok() && d.filter_ok() {
         let [dx, dy] = d.approx;
         let (adx, ady) = (a.approx[0] - dx, a.approx[1] - dy);
         let (bdx, bdy) = (b.approx[0] - dx, b.approx[1] - dy);
@@ -304,7 +304,7 @@ fn incircle_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
             return s;
         }
     }
-    if let (Some(pa), Some(pb), Some(pc), Some(pd)) = (a.small, b.small, c.small, d.small)
+    if let (Some(pa), Some(pb), Some(pc), Some(pd)) = (a.small(), b.small(), c.small(), d.small())
         && [pa, pb, pc, pd]
             .iter()
             .all(|p| p[0].abs() < INCIRCLE_SMALL && p[1].abs() < INCIRCLE_SMALL)
@@ -322,9 +322,9 @@ fn incircle_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     }
     // Homogeneous rows relative to d, each scaled by its positive squared denominator.
     let row = |p: &Point| {
-        let nx = &p.hx * &d.hw - &d.hx * &p.hw;
-        let ny = &p.hy * &d.hw - &d.hy * &p.hw;
-        let den = &p.hw * &d.hw;
+        let nx = p.hx() * d.hw() - d.hx() * p.hw();
+        let ny = p.hy() * d.hw() - d.hy() * p.hw();
+        let den = p.hw() * d.hw();
         let lift = &nx * &nx + &ny * &ny;
         [nx * &den, ny * den, lift]
     };
@@ -434,7 +434,7 @@ pub fn polygon_area2(poly: &[Point]) -> BigRational {
     let mut frac = BigRational::zero();
     for i in 0..n {
         let (u, v) = (&poly[i], &poly[(i + 1) % n]);
-        if let (Some([ux, uy]), Some([vx, vy])) = (u.small, v.small) {
+        if let (Some([ux, uy]), Some([vx, vy])) = (u.small(), v.small()) {
             // |coordinates| < 2^61, so |term| < 2^123.
             let term = ux as i128 * vy as i128 - uy as i128 * vx as i128;
             small = small.checked_add(term).unwrap_or_else(|| {
@@ -442,11 +442,11 @@ pub fn polygon_area2(poly: &[Point]) -> BigRational {
                 term
             });
         } else {
-            let cross = &u.hx * &v.hy - &v.hx * &u.hy;
-            if u.hw.is_one() && v.hw.is_one() {
+            let cross = u.hx() * v.hy() - v.hx() * u.hy();
+            if u.hw().is_one() && v.hw().is_one() {
                 int += cross;
             } else {
-                frac += BigRational::new(cross, &u.hw * &v.hw);
+                frac += BigRational::new(cross, u.hw() * v.hw());
             }
         }
     }

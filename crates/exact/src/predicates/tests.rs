@@ -299,10 +299,12 @@ mod properties {
             && a.y() == b.y()
             && a.homogeneous() == b.homogeneous()
             && a.approx.map(f64::to_bits) == b.approx.map(f64::to_bits)
-            && a.filter_ok == b.filter_ok
-            && a.small == b.small
-            && a.hsmall == b.hsmall
-            && a.hmid == b.hmid
+            && a.filter_ok() == b.filter_ok()
+            && a.small() == b.small()
+            && a.hsmall() == b.hsmall()
+            && a.hmid() == b.hmid()
+            && a.bit_size() == b.bit_size()
+            && a.is_integral() == b.is_integral()
     }
 
     fn exact_sign(v: &BigRational) -> i8 {
