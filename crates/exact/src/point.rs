@@ -289,7 +289,11 @@ impl Point {
         }
         let (x, y, w) = match (x.unsigned_abs(), y.unsigned_abs(), w.unsigned_abs()) {
             (a, b, c) if a < NORM_LIMIT && b < NORM_LIMIT && c < NORM_LIMIT => {
-                if w < 0 { (-x, -y, -w) } else { (x, y, w) }
+                if w < 0 {
+                    (-x, -y, -w)
+                } else {
+                    (x, y, w)
+                }
             }
             _ => return Point::from_homogeneous(big(x), big(y), big(w)),
         };
@@ -348,7 +352,12 @@ impl Point {
             return None;
         }
         // (xn·yd, yn·xd) / (xd·yd): below 2^126, exactly what `from_homogeneous` reduces.
-        let (xn, xd, yn, yd) = (i128::from(xn), i128::from(xd), i128::from(yn), i128::from(yd));
+        let (xn, xd, yn, yd) = (
+            i128::from(xn),
+            i128::from(xd),
+            i128::from(yn),
+            i128::from(yd),
+        );
         Point::from_homogeneous_i128(xn * yd, yn * xd, xd * yd)
     }
 
@@ -360,8 +369,7 @@ impl Point {
 
     /// The big-integer homogeneous form, built on first use for a short point.
     fn hom(&self) -> &Arc<[BigInt; 3]> {
-        self.hom
-            .get_or_init(|| Arc::new(self.h.map(BigInt::from)))
+        self.hom.get_or_init(|| Arc::new(self.h.map(BigInt::from)))
     }
 
     /// The exact coordinates, built on first use for a short point.
@@ -475,8 +483,34 @@ impl Point {
     }
 
     /// `a + t (b - a)`.
+    ///
+    /// In homogeneous integers, with t = n/d (d > 0) and D = B·Wa − A·Wb:
+    /// `(A·Wb·d + n·D) / (Wa·Wb·d)`; one reduction at the end instead of one per rational
+    /// operation.
     pub fn lerp(a: &Point, b: &Point, t: &BigRational) -> Point {
-        Point::new(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y()))
+        let (n, d) = (t.numer(), t.denom());
+        if let (Some(ha), Some(hb), Some(n), Some(d)) = (a.hmid(), b.hmid(), n.to_i64(), d.to_i64())
+            && let Some(p) = Point::lerp_i128(ha, hb, n, d)
+        {
+            return p;
+        }
+        let ((ax, ay, aw), (bx, by, bw)) = (a.homogeneous(), b.homogeneous());
+        let s = bw * d;
+        let x = ax * &s + n * (bx * aw - ax * bw);
+        let y = ay * &s + n * (by * aw - ay * bw);
+        Point::from_homogeneous(x, y, aw * s).expect("positive weights")
+    }
+
+    /// [`Point::lerp`] in checked `i128` arithmetic; `None` when an intermediate overflows.
+    fn lerp_i128([ax, ay, aw]: [i64; 3], [bx, by, bw]: [i64; 3], n: i64, d: i64) -> Option<Point> {
+        let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
+        // Entries below 2^62: differences of two products are below 2^125.
+        let (dx, dy) = (m(bx, aw) - m(ax, bw), m(by, aw) - m(ay, bw));
+        let s = m(bw, d);
+        let n = i128::from(n);
+        let x = s.checked_mul(ax.into())?.checked_add(n.checked_mul(dx)?)?;
+        let y = s.checked_mul(ay.into())?.checked_add(n.checked_mul(dy)?)?;
+        Point::from_homogeneous_i128(x, y, s.checked_mul(aw.into())?)
     }
 
     /// The parameter `t` of the orthogonal projection of `p` onto the line through `a` and `b`
@@ -881,6 +915,22 @@ mod tests {
             prop_assert_eq!(c.homogeneous(), r.homogeneous());
             let (hx, hy, hw) = r.homogeneous();
             prop_assert_eq!(p.homogeneous_i64(), (r.flags & SHORT != 0).then(|| [hx, hy, hw].map(|v| v.to_i64().expect("short"))));
+        }
+
+        #[test]
+        fn lerp_matches_the_rationals(a in proptest::collection::vec(part(), 4), b in proptest::collection::vec(part(), 4), tn in part(), td in part()) {
+            // The i128 stage, its overflow fallback and the big-integer one.
+            let d = |v: i64| if v == 0 { 1 } else { v };
+            let pa = Point::from_ratios(a[0], d(a[1]), a[2], d(a[3])).expect("nonzero");
+            let pb = Point::from_ratios(b[0], d(b[1]), b[2], d(b[3])).expect("nonzero");
+            let t = BigRational::new(tn.into(), d(td).into());
+            let want = Point::new(pa.x() + &t * (pb.x() - pa.x()), pa.y() + &t * (pb.y() - pa.y()));
+            let got = Point::lerp(&pa, &pb, &t);
+            prop_assert_eq!(&got, &want);
+            prop_assert_eq!((got.flags, got.h, got.r, got.bits), (want.flags, want.h, want.r, want.bits));
+            let big_t = &t * BigRational::from_integer(BigInt::from(1u64 << 40) * BigInt::from(1u64 << 40)) + BigRational::new(1.into(), 3.into());
+            let want = Point::new(pa.x() + &big_t * (pb.x() - pa.x()), pa.y() + &big_t * (pb.y() - pa.y()));
+            prop_assert_eq!(Point::lerp(&pa, &pb, &big_t), want);
         }
 
         #[test]

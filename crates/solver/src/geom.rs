@@ -21,9 +21,11 @@ pub fn foot_inside(p: &Point, a: &Point, b: &Point) -> Option<Point> {
 /// |b′|² and |c′|²: x = (2K·Wb·Wc·Xa + c′y·|b′|²·Wc − b′y·|c′|²·Wb) / (2K·Wa·Wb·Wc), and y
 /// likewise; one reduction at the end instead of one per rational operation.
 pub fn circumcenter(a: &Point, b: &Point, c: &Point) -> Option<Point> {
-    if let (Some(pa), Some(pb), Some(pc)) =
-        (a.homogeneous_i64(), b.homogeneous_i64(), c.homogeneous_i64())
-        && let Some(r) = circumcenter_i128(pa, pb, pc)
+    if let (Some(pa), Some(pb), Some(pc)) = (
+        a.homogeneous_i64(),
+        b.homogeneous_i64(),
+        c.homogeneous_i64(),
+    ) && let Some(r) = circumcenter_i128(pa, pb, pc)
     {
         return r;
     }
@@ -159,7 +161,11 @@ mod tests {
                 Point::from_ratios(next(m), d(next(dm)), next(m), d(next(dm))).unwrap()
             };
             let (a, b) = (pt(), pt());
-            let c = if i % 7 == 0 { Point::midpoint(&a, &b) } else { pt() };
+            let c = if i % 7 == 0 {
+                Point::midpoint(&a, &b)
+            } else {
+                pt()
+            };
             let want = circumcenter_by_rationals(&a, &b, &c);
             assert_eq!(circumcenter(&a, &b, &c), want, "{a:?} {b:?} {c:?}");
             assert_eq!(circumcenter(&c, &a, &b), want, "{a:?} {b:?} {c:?}");

@@ -127,7 +127,12 @@ pub(crate) fn snap_if(
     max_violations: usize,
 ) -> Option<Point> {
     // The float value of what `snap` will build (when it takes the float path).
-    let approx = |v: f64| simplest_f64(v - r, v + r).map(|(p, q)| p as f64 / q as f64);
+    // From i64 when it fits: the same correctly rounded conversions, and `i128 → f64` is a
+    // library call on wasm32.
+    let approx = |v: f64| match simplest_f64_i64(v - r, v + r) {
+        Ok(s) => s.map(|(p, q)| p as f64 / q as f64),
+        Err(Overflow) => simplest_f64(v - r, v + r).map(|(p, q)| p as f64 / q as f64),
+    };
     let a = approx(x).zip(approx(y));
     screened(a, pf, max_violations, || snap(x, y, r))
 }
@@ -220,7 +225,9 @@ mod tests {
             // The i64 stage (or its fallback) agrees with the search in i128 alone.
             let wide = |v: f64| simplest_f64_in::<i128>(v - r, v + r).ok().flatten();
             assert_eq!(simplest_f64(x - r, x + r), wide(x), "{x} {r}");
-            let slow = simple_near(x, r).zip(simple_near(y, r)).map(|(a, b)| Point::new(a, b));
+            let slow = simple_near(x, r)
+                .zip(simple_near(y, r))
+                .map(|(a, b)| Point::new(a, b));
             let fast = snap(x, y, r);
             assert_eq!(fast, slow, "{x} {y} {r}");
             if let (Some(f), Some(s)) = (&fast, &slow) {
@@ -231,7 +238,10 @@ mod tests {
         let (v, r) = (1.0 + 2.0 * f64::EPSILON, f64::EPSILON);
         assert_eq!(
             snap(v, 0.25, r),
-            Some(Point::new(simple_near(v, r).unwrap(), simple_near(0.25, r).unwrap()))
+            Some(Point::new(
+                simple_near(v, r).unwrap(),
+                simple_near(0.25, r).unwrap()
+            ))
         );
     }
 

@@ -238,7 +238,9 @@ fn dot_sign(a: &Point, b: &Point, c: &Point) -> i8 {
         let (vx, vy) = (cx * bw - bx * cw, cy * bw - by * cw);
         return sign_i128(ux as i128 * vx as i128 + uy as i128 * vy as i128);
     }
-    if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) = (a.hmid(), b.hmid(), c.hmid()) {
+    if let (Some([ax, ay, aw]), Some([bx, by, bw]), Some([cx, cy, cw])) =
+        (a.hmid(), b.hmid(), c.hmid())
+    {
         // Entries below 2^62: each difference of products is below 2^125, exact in i128.
         let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
         let (ux, uy) = (m(ax, bw) - m(bx, aw), m(ay, bw) - m(by, aw));
