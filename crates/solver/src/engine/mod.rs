@@ -130,6 +130,9 @@ pub struct Engine {
     /// Prunes must look at every Steiner point: the state was replaced (reset, restart)
     /// since the last prune, so the CDT's changed-vertex record does not describe it.
     prune_all: bool,
+    /// On large inputs, the obtuse triangles at the last inserted point: the next step's
+    /// first targets (see [`Engine::targets`]).
+    follow: Vec<TriId>,
 }
 
 impl Engine {
@@ -188,6 +191,7 @@ impl Engine {
             prune_cycle: (0, 0, 0),
             ns_cache: (0, 0),
             prune_all: true,
+            follow: Vec::new(),
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -335,7 +339,25 @@ impl Engine {
         self.shuffle(&mut rest);
         let mut out: Vec<TriId> = Vec::new();
         let limit = self.strategy().max_targets;
-        facing.truncate(limit / 2);
+        // An insertion that splits a triangle across its long edge often leaves an obtuse
+        // triangle next to the new point: fixing that one next follows the chain, where a
+        // fresh random draw left the point useless until a prune took it out again (at
+        // 10,000 points most steps added such a point and fixed nothing).
+        for t in std::mem::take(&mut self.follow) {
+            if out.len() < limit / 2
+                && self.cdt.is_triangle(t)
+                && self.cdt.in_region(t)
+                && self.cdt.obtuse_corner(t).is_some()
+                && !out.contains(&t)
+            {
+                out.push(t);
+            }
+        }
+        facing.retain(|t| !out.contains(t));
+        ns.retain(|t| !out.contains(t));
+        rest.retain(|t| !out.contains(t));
+        let room = limit.saturating_sub(out.len());
+        facing.truncate(room.min(limit / 2));
         out.extend(facing);
         let room = limit.saturating_sub(out.len());
         ns.truncate(room);
@@ -424,6 +446,7 @@ impl Engine {
                 self.cdt = best;
                 self.prune_all = true;
                 self.threat.clear();
+                self.follow.clear();
                 self.changed.clear();
                 self.attempt_min.1 = self.construct_steps;
             } else {
@@ -480,6 +503,7 @@ impl Engine {
         self.cdt = self.initial.clone();
         self.prune_all = true;
         self.threat.clear();
+        self.follow.clear();
         self.changed.clear();
         self.attempt_min = (usize::MAX, self.construct_steps);
         self.attempt_best = None;
@@ -506,6 +530,14 @@ impl Engine {
         match self.cdt.insert_from(p, hint) {
             Ok(v) => {
                 self.changed.push(v);
+                if self.n > LARGE_INPUT {
+                    self.follow = self
+                        .cdt
+                        .vertex_triangles(v)
+                        .into_iter()
+                        .filter(|&t| self.cdt.in_region(t) && self.cdt.obtuse_corner(t).is_some())
+                        .collect();
+                }
                 self.bump_threat(v);
                 if let Some(t) = self.threat.get_mut(v as usize) {
                     *t = 0;

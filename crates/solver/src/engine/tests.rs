@@ -213,3 +213,50 @@ fn needles_are_counted() {
     e.cdt.insert(Point::from_i64(30, 30)).unwrap();
     assert_eq!(e.needles_among(&e.cdt.created_since(&cp)), 0);
 }
+
+#[test]
+fn large_inputs_target_the_obtuse_triangles_at_the_last_point_first() {
+    // 600 scattered points in a square: a large input.
+    let mut pts = vec![(0, 0), (100_000, 0), (100_000, 100_000), (0, 100_000)];
+    let mut x: u64 = 12_345;
+    while pts.len() < 604 {
+        x = x
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        let p = (
+            1 + ((x >> 33) % 99_998) as i64,
+            1 + ((x >> 13) % 99_998) as i64,
+        );
+        if !pts.contains(&p) {
+            pts.push(p);
+        }
+    }
+    let mut e = Engine::new(&inst(&pts, &[0, 1, 2, 3]), 3).unwrap();
+    assert!(e.n > LARGE_INPUT);
+    let limit = e.strategy().max_targets;
+    let mut followed = 0;
+    for _ in 0..40 {
+        if e.cdt.obtuse_count() == 0 {
+            break;
+        }
+        let targets = e.targets();
+        e.greedy_move(&targets);
+        let Some(&v) = e.changed.last() else {
+            continue;
+        };
+        let follow = e.follow.clone();
+        for &t in &follow {
+            assert!(e.cdt.triangle(t).contains(&v));
+            assert!(e.cdt.in_region(t) && e.cdt.obtuse_corner(t).is_some());
+        }
+        if follow.is_empty() {
+            continue;
+        }
+        followed += 1;
+        let next = e.targets();
+        let k = follow.len().min(limit / 2);
+        assert_eq!(&next[..k], &follow[..k]);
+        e.follow = follow;
+    }
+    assert!(followed > 0);
+}
