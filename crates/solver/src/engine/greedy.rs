@@ -98,13 +98,19 @@ impl Engine {
         } else {
             0
         };
-        let (_, _, _, p, qv, _, chosen_ns) = scored.remove(chosen);
+        let (chosen_cost, _, _, p, qv, _, chosen_ns) = scored.remove(chosen);
         let mut used = vec![qv];
         let before = self.cdt.steiner_count();
         self.apply(p, qv);
         if self.cdt.steiner_count() > before {
             self.know_non_superseded(chosen_ns);
         }
+        // Only a move that fixed nothing is followed (see `Engine::targets`).
+        let follow = if chosen_cost >= base - 0.5 {
+            std::mem::take(&mut self.follow)
+        } else {
+            Vec::new()
+        };
         // Batch: other clearly improving moves for other targets, re-checked on the new
         // state (they were scored on the old one). The non-superseded count after a move is
         // the one its trial found (the same insertion into the same state): a full recount
@@ -133,6 +139,7 @@ impl Engine {
                 extra += 1;
             }
         }
+        self.follow = follow;
     }
 
     /// Inserts `p` on trial and returns the cost afterwards and the non-superseded count
