@@ -130,8 +130,8 @@ pub struct Engine {
     /// Prunes must look at every Steiner point: the state was replaced (reset, restart)
     /// since the last prune, so the CDT's changed-vertex record does not describe it.
     prune_all: bool,
-    /// On large inputs, the obtuse triangles at the last inserted point: the next step's
-    /// first targets (see [`Engine::targets`]).
+    /// On large inputs, the obtuse triangles at the last inserted point when its move fixed
+    /// nothing (see `greedy_move`): the next step's first targets (see [`Engine::targets`]).
     follow: Vec<TriId>,
 }
 

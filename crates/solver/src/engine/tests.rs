@@ -234,8 +234,12 @@ fn large_inputs_target_the_obtuse_triangles_at_the_last_point_first() {
     let mut e = Engine::new(&inst(&pts, &[0, 1, 2, 3]), 3).unwrap();
     assert!(e.n > LARGE_INPUT);
     let limit = e.strategy().max_targets;
+    // Early moves nearly all fix something; the followed ones come later.
     let mut followed = 0;
-    for _ in 0..40 {
+    for _ in 0..3000 {
+        if followed >= 3 {
+            break;
+        }
         if e.cdt.obtuse_count() == 0 {
             break;
         }
