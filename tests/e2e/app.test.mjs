@@ -93,13 +93,13 @@ async function startServer() {
   return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => s.httpServer.close(() => r())) };
 }
 
-/** Drops files on the page through a DataTransfer built in the page (like a real drag & drop). */
-async function dropFiles(files) {
+/** Drops files on page `p` through a DataTransfer built in the page (like a real drag & drop). */
+async function dropFiles(files, p = page) {
   const payload = files.map((f) => ({
     name: f.name,
     b64: Buffer.from(typeof f.data === 'string' ? strToU8(f.data) : f.data).toString('base64'),
   }));
-  const dt = await page.evaluateHandle((list) => {
+  const dt = await p.evaluateHandle((list) => {
     const dt = new DataTransfer();
     for (const f of list) {
       const bin = atob(f.b64);
@@ -109,9 +109,9 @@ async function dropFiles(files) {
     }
     return dt;
   }, payload);
-  await page.dispatchEvent('#drop', 'dragenter', { dataTransfer: dt });
-  await page.dispatchEvent('#drop', 'dragover', { dataTransfer: dt });
-  await page.dispatchEvent('#drop', 'drop', { dataTransfer: dt });
+  await p.dispatchEvent('#drop', 'dragenter', { dataTransfer: dt });
+  await p.dispatchEvent('#drop', 'dragover', { dataTransfer: dt });
+  await p.dispatchEvent('#drop', 'drop', { dataTransfer: dt });
 }
 
 async function selectInstance(uid) {
@@ -126,9 +126,9 @@ async function messages() {
 /** Fraction of canvas pixels that differ from the background: the drawing has ink. Read from a
  * screenshot of the canvas element (the canvas itself is drawn by the render worker, so its
  * pixels cannot be read back from the page), decoded in the page. */
-async function inkFraction() {
-  const png = await page.locator('#canvas').screenshot();
-  return page.evaluate(async (b64) => {
+async function inkFraction(p = page) {
+  const png = await p.locator('#canvas').screenshot();
+  return p.evaluate(async (b64) => {
     const bin = atob(b64);
     const bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
@@ -151,48 +151,39 @@ async function frameAfter(n) {
   await page.waitForFunction((k) => Number(document.getElementById('canvas')?.dataset.frames ?? 0) > k, n);
 }
 
-/** Polls the canvas ink until it reaches `min` (the render worker draws asynchronously). */
-async function inkAtLeast(min, what) {
+/** Polls the canvas ink of page `p` until it reaches `min` (the render worker draws
+ * asynchronously). */
+async function inkAtLeast(min, what, p = page) {
   let ink = 0;
   for (let i = 0; i < 30; i++) {
-    ink = await inkFraction();
+    ink = await inkFraction(p);
     if (ink > min) return ink;
-    await page.waitForTimeout(100);
+    await p.waitForTimeout(100);
   }
   assert.fail(`${what}: canvas ink ${ink} <= ${min}`);
 }
 
-/** A page in a fresh browser context (its own storage), with its console errors collected. */
-async function freshPage(viewport = { width: 1400, height: 860 }, extra = {}) {
+/** Runs `body(p)` on a page of the app in a fresh browser context (its own storage): opens
+ * `baseUrl + query`, waits for the engine, and after the body asserts that the page logged no
+ * console error. The context is closed whatever happens. */
+async function onFreshPage(body, { query = '', viewport = { width: 1400, height: 860 }, extra = {} } = {}) {
   const context = await browser.newContext({ acceptDownloads: true, viewport, ...extra });
-  const p = await context.newPage();
-  const errors = [];
-  p.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
-  p.on('pageerror', (err) => errors.push(err.message));
-  return { page: p, errors, close: () => context.close() };
+  try {
+    const p = await context.newPage();
+    const errors = [];
+    p.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
+    p.on('pageerror', (err) => errors.push(err.message));
+    await p.goto(baseUrl + query);
+    await engineReady(p);
+    await body(p);
+    assert.deepEqual(errors, [], 'no console errors on the page');
+  } finally {
+    await context.close();
+  }
 }
 
 async function engineReady(p) {
   await p.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
-}
-
-/** Drops files on page `p` (like dropFiles, for another page). */
-async function dropOn(p, files) {
-  const payload = files.map((f) => ({
-    name: f.name,
-    b64: Buffer.from(typeof f.data === 'string' ? strToU8(f.data) : f.data).toString('base64'),
-  }));
-  const dt = await p.evaluateHandle((list) => {
-    const dt = new DataTransfer();
-    for (const f of list) {
-      const bin = atob(f.b64);
-      const bytes = new Uint8Array(bin.length);
-      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
-      dt.items.add(new File([bytes], f.name));
-    }
-    return dt;
-  }, payload);
-  await p.dispatchEvent('#drop', 'drop', { dataTransfer: dt });
 }
 
 /** Downloads the kept solution of the selected instance and returns its exact text. */
@@ -201,29 +192,6 @@ async function downloadText(p, selector = '#download') {
   const file = join(scratch, `${Date.now()}-${dl.suggestedFilename()}`);
   await dl.saveAs(file);
   return { text: readFileSync(file, 'utf8'), file, name: dl.suggestedFilename() };
-}
-
-/** Waits until page `p`'s canvas has ink (any drawing). */
-async function inkOf(p) {
-  for (let i = 0; i < 30; i++) {
-    const png = await p.locator('#canvas').screenshot();
-    const ink = await p.evaluate(async (b64) => {
-      const bin = atob(b64);
-      const bytes = new Uint8Array(bin.length);
-      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
-      const img = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-      const c = new OffscreenCanvas(img.width, img.height);
-      const ctx = c.getContext('2d');
-      ctx.drawImage(img, 0, 0);
-      const d = ctx.getImageData(0, 0, img.width, img.height).data;
-      let n = 0;
-      for (let k = 0; k < d.length; k += 16) if (Math.abs(d[k] - d[0]) + Math.abs(d[k + 1] - d[1]) + Math.abs(d[k + 2] - d[2]) > 40) n++;
-      return n / (d.length / 16);
-    }, png.toString('base64'));
-    if (ink > 0.001) return ink;
-    await p.waitForTimeout(100);
-  }
-  assert.fail('the canvas stays empty');
 }
 
 async function frames() {
@@ -621,52 +589,39 @@ describe('nonobtuse web app', () => {
   });
 
   test('without OffscreenCanvas (?render=main) the main thread draws the same view', async () => {
-    const fresh = await freshPage();
-    const other = fresh.page;
-    const errors = fresh.errors;
-    try {
-      await other.goto(`${baseUrl}?render=main`);
-      await other.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
-      assert.equal(await other.getAttribute('#canvas', 'data-render'), 'main');
-      await other.setInputFiles('#file-input', [
+    await onFreshPage(async (p) => {
+      assert.equal(await p.getAttribute('#canvas', 'data-render'), 'main');
+      await p.setInputFiles('#file-input', [
         join(FIX, 'tiny_square_4.instance.json'),
         join(FIX, 'tiny_square_4.solution.json'),
       ]);
-      await other.waitForSelector('#verdict[data-state="verified"]');
-      await other.waitForFunction(() => Number(document.getElementById('canvas')?.dataset.frames ?? 0) > 0);
-      const ink = await other.evaluate(() => {
+      await p.waitForSelector('#verdict[data-state="verified"]');
+      await p.waitForFunction(() => Number(document.getElementById('canvas')?.dataset.frames ?? 0) > 0);
+      const ink = await p.evaluate(() => {
         const c = document.getElementById('canvas');
         const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
         let n = 0;
         for (let i = 0; i < d.length; i += 16) if (d[i] < 200) n++;
         return n / (d.length / 16);
-      });
-      assert.ok(ink > 0.001, `the fallback drew the triangulation (ink ${ink})`);
-      assert.deepEqual(errors, []);
-    } finally {
-      await fresh.close();
-    }
+    });
+    assert.ok(ink > 0.001, `the fallback drew the triangulation (ink ${ink})`);
+    }, { query: '?render=main' });
   });
 
   test('with 2 workers (?workers=2) one instance is searched by both seeds; the download is verified and its meta lists them', async () => {
-    const fresh = await freshPage();
-    const other = fresh.page;
-    const errors = fresh.errors;
-    try {
-      await other.goto(`${baseUrl}?workers=2`);
-      await other.waitForFunction(() => /nonobtuse/.test(document.getElementById('engine')?.textContent ?? ''));
-      await other.setInputFiles('#file-input', [join(FIX, CHALLENGE[1])]);
+    await onFreshPage(async (p) => {
+      await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[1])]);
       const uid = 'point-set_10_c04b0024';
-      await other.waitForSelector(`#instances li[data-uid="${uid}"]`);
-      await other.click(`#instances li[data-uid="${uid}"]`);
-      await other.fill('#budget', '3');
-      await other.fill('#seed', '11');
-      await other.selectOption('#speed', { index: 4 });
-      await other.click('#start');
-      await other.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 90_000 });
-      const log = await other.$$eval('#messages li', (lis) => lis.map((li) => li.textContent ?? ''));
+      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+      await p.click(`#instances li[data-uid="${uid}"]`);
+      await p.fill('#budget', '3');
+      await p.fill('#seed', '11');
+      await p.selectOption('#speed', { index: 4 });
+      await p.click('#start');
+      await p.waitForSelector(`#instances li[data-uid="${uid}"][data-status="verified"]`, { timeout: 90_000 });
+      const log = await p.$$eval('#messages li', (lis) => lis.map((li) => li.textContent ?? ''));
       assert.ok(log.some((t) => /2 workers search it \(seeds 11, 12\)/.test(t)), `the log names the group: ${log.join(' | ')}`);
-      const [dl] = await Promise.all([other.waitForEvent('download'), other.click('#download')]);
+      const [dl] = await Promise.all([p.waitForEvent('download'), p.click('#download')]);
       const file = join(scratch, `portfolio-${dl.suggestedFilename()}`);
       await dl.saveAs(file);
       const sol = JSON.parse(readFileSync(file, 'utf8'));
@@ -675,20 +630,13 @@ describe('nonobtuse web app', () => {
       assert.deepEqual(sol.meta.seeds, [11, 12]);
       assert.ok([11, 12].includes(sol.meta.seed), `the solution comes from one of the group's seeds (${sol.meta.seed})`);
       cliVerify(join(FIX, CHALLENGE[1]), file);
-      assert.deepEqual(errors, []);
-    } finally {
-      await fresh.close();
-    }
+    }, { query: '?workers=2' });
   });
 
   test('one source of truth: a stop mid-construction is "valid but obtuse", a better file is kept, a worse restart never replaces it, and the download is the kept bytes', async () => {
     const uid = 'point-set_10_c04b0024';
-    const fresh = await freshPage();
-    const p = fresh.page;
-    try {
-      await p.goto(baseUrl);
-      await engineReady(p);
-      await dropOn(p, [{ name: CHALLENGE[1], data: fixture(CHALLENGE[1]) }]);
+    await onFreshPage(async (p) => {
+      await dropFiles([{ name: CHALLENGE[1], data: fixture(CHALLENGE[1]) }], p);
       await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
       // Run 1: slow pace, stopped after its first moves, still in construction.
       await p.fill('#budget', '30');
@@ -708,7 +656,7 @@ describe('nonobtuse web app', () => {
       assert.doesNotMatch(log1, /verified/);
       // A valid non-obtuse file beats it: it becomes the kept solution, and Download gives exactly its bytes.
       const name = `${uid}.solution.json`;
-      await dropOn(p, [{ name, data: fixture(name) }]);
+      await dropFiles([{ name, data: fixture(name) }], p);
       await p.waitForSelector(`#verdict[data-state="verified"][data-source="file ${name}"]`);
       assert.equal((await downloadText(p)).text, fixture(name));
       // Run 2, again stopped early: worse (obtuse), so it is offered separately and the download does not change.
@@ -723,76 +671,69 @@ describe('nonobtuse web app', () => {
         const sub = document.getElementById('view-sub')?.textContent ?? '';
         const m = /#Steiner (\d+)/.exec(sub);
         return m && document.getElementById('s-steiner')?.textContent === m[1] && /run 2 \(paused\)/.test(sub);
-      });
-      assert.equal(await p.textContent('#s-source'), 'run 2 (paused)');
-      await p.click('#stop');
-      await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="obtuse"], [data-status="verified"])`, { timeout: 60_000 });
-      await p.waitForSelector('#other:not([hidden])');
-      assert.equal(await p.getAttribute('#verdict', 'data-source'), `file ${name}`);
-      assert.match(await p.textContent('#other-text'), /Not kept \(run 2 /);
-      assert.equal((await downloadText(p)).text, fixture(name), 'the download is still the kept file');
-      // The worse one is there on request, under a name that says so.
-      const other = await downloadText(p, '#download-other');
-      assert.equal(other.name, `${uid}.not-kept.solution.json`);
-      assert.notEqual(other.text, fixture(name));
-      // Compare: both drawn, counts side by side, the download unchanged.
-      const fileSteiner0 = JSON.parse(fixture(name)).steiner_points_x.length;
-      const otherSteiner = JSON.parse(other.text).steiner_points_x.length;
-      await p.click('#compare');
-      await p.waitForSelector('#compare-table:not([hidden])');
-      const cells = await p.$$eval('#compare-table tr', (rows) => rows.map((r) => [...r.children].map((c) => c.textContent)));
-      assert.deepEqual(cells.find((r) => r[0] === 'Steiner'), ['Steiner', String(fileSteiner0), String(otherSteiner)]);
-      assert.match(await p.textContent('#view-sub'), /^compare: kept: file .* vs not kept run 2 /);
-      await p.screenshot({ path: join(OUT, 'compare.png') });
-      await p.click('#compare');
-      await p.waitForSelector('#compare-table', { state: 'hidden' });
-      // Run 3 at full speed: the kept solution afterwards is the better of the file and the run.
-      await p.fill('#budget', '2');
-      await p.selectOption('#speed', { index: 4 });
-      await p.click('#start');
-      await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="verified"], [data-status="obtuse"])`, { timeout: 60_000 });
-      await p.waitForFunction(() => !/run 3 \(/.test(document.getElementById('s-source')?.textContent ?? ''));
-      const kept = await downloadText(p);
-      const keptReport = cliVerify(join(FIX, CHALLENGE[1]), kept.file);
-      const fileSteiner = JSON.parse(fixture(name)).steiner_points_x.length;
-      assert.equal(keptReport.obtuse_triangles, 0);
-      assert.ok(keptReport.steiner_points <= fileSteiner, `kept ${keptReport.steiner_points} <= file ${fileSteiner}`);
-      assert.equal(Number(await p.getAttribute('#verdict', 'data-steiner')), keptReport.steiner_points, 'the verdict describes the downloaded file');
-      // The plot has the run's history.
-      assert.ok(Number(await p.getAttribute('#plot', 'data-points')) >= 1);
-      assert.notEqual(await p.getAttribute('#plot path.all', 'd'), '');
-      assert.match(await p.textContent('#s-first'), /\d/);
-      // Reload: the instance and the kept solution come back from this browser's storage.
-      await p.reload();
-      await engineReady(p);
-      await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
-      await p.waitForFunction(() => [...document.querySelectorAll('#messages li')].some((li) => /restored 1 instance and 1 verified solution/.test(li.textContent ?? '')));
-      await p.waitForSelector('#verdict[data-state="verified"]');
-      assert.match(await p.getAttribute('#verdict', 'data-source'), /restored$/);
-      assert.equal((await downloadText(p)).text, kept.text, 'the restored download is the same file');
-      // The last run's plot comes back too.
-      assert.ok(Number(await p.getAttribute('#plot', 'data-points')) >= 1, 'the plot survives the reload');
-      await p.screenshot({ path: join(OUT, 'restored.png') });
-      // Forget it: after the next reload nothing is restored.
-      await p.click('#clear-store');
-      await p.waitForFunction(() => /cleared/.test(document.getElementById('store-status')?.textContent ?? ''));
-      await p.reload();
-      await engineReady(p);
-      await p.waitForTimeout(500);
-      assert.equal(await p.$$eval('#instances li', (l) => l.length), 0);
-      assert.deepEqual(fresh.errors, []);
-    } finally {
-      await fresh.close();
-    }
+    });
+    assert.equal(await p.textContent('#s-source'), 'run 2 (paused)');
+    await p.click('#stop');
+    await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="obtuse"], [data-status="verified"])`, { timeout: 60_000 });
+    await p.waitForSelector('#other:not([hidden])');
+    assert.equal(await p.getAttribute('#verdict', 'data-source'), `file ${name}`);
+    assert.match(await p.textContent('#other-text'), /Not kept \(run 2 /);
+    assert.equal((await downloadText(p)).text, fixture(name), 'the download is still the kept file');
+    // The worse one is there on request, under a name that says so.
+    const other = await downloadText(p, '#download-other');
+    assert.equal(other.name, `${uid}.not-kept.solution.json`);
+    assert.notEqual(other.text, fixture(name));
+    // Compare: both drawn, counts side by side, the download unchanged.
+    const fileSteiner0 = JSON.parse(fixture(name)).steiner_points_x.length;
+    const otherSteiner = JSON.parse(other.text).steiner_points_x.length;
+    await p.click('#compare');
+    await p.waitForSelector('#compare-table:not([hidden])');
+    const cells = await p.$$eval('#compare-table tr', (rows) => rows.map((r) => [...r.children].map((c) => c.textContent)));
+    assert.deepEqual(cells.find((r) => r[0] === 'Steiner'), ['Steiner', String(fileSteiner0), String(otherSteiner)]);
+    assert.match(await p.textContent('#view-sub'), /^compare: kept: file .* vs not kept run 2 /);
+    await p.screenshot({ path: join(OUT, 'compare.png') });
+    await p.click('#compare');
+    await p.waitForSelector('#compare-table', { state: 'hidden' });
+    // Run 3 at full speed: the kept solution afterwards is the better of the file and the run.
+    await p.fill('#budget', '2');
+    await p.selectOption('#speed', { index: 4 });
+    await p.click('#start');
+    await p.waitForSelector(`#instances li[data-uid="${uid}"]:is([data-status="verified"], [data-status="obtuse"])`, { timeout: 60_000 });
+    await p.waitForFunction(() => !/run 3 \(/.test(document.getElementById('s-source')?.textContent ?? ''));
+    const kept = await downloadText(p);
+    const keptReport = cliVerify(join(FIX, CHALLENGE[1]), kept.file);
+    const fileSteiner = JSON.parse(fixture(name)).steiner_points_x.length;
+    assert.equal(keptReport.obtuse_triangles, 0);
+    assert.ok(keptReport.steiner_points <= fileSteiner, `kept ${keptReport.steiner_points} <= file ${fileSteiner}`);
+    assert.equal(Number(await p.getAttribute('#verdict', 'data-steiner')), keptReport.steiner_points, 'the verdict describes the downloaded file');
+    // The plot has the run's history.
+    assert.ok(Number(await p.getAttribute('#plot', 'data-points')) >= 1);
+    assert.notEqual(await p.getAttribute('#plot path.all', 'd'), '');
+    assert.match(await p.textContent('#s-first'), /\d/);
+    // Reload: the instance and the kept solution come back from this browser's storage.
+    await p.reload();
+    await engineReady(p);
+    await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
+    await p.waitForFunction(() => [...document.querySelectorAll('#messages li')].some((li) => /restored 1 instance and 1 verified solution/.test(li.textContent ?? '')));
+    await p.waitForSelector('#verdict[data-state="verified"]');
+    assert.match(await p.getAttribute('#verdict', 'data-source'), /restored$/);
+    assert.equal((await downloadText(p)).text, kept.text, 'the restored download is the same file');
+    // The last run's plot comes back too.
+    assert.ok(Number(await p.getAttribute('#plot', 'data-points')) >= 1, 'the plot survives the reload');
+    await p.screenshot({ path: join(OUT, 'restored.png') });
+    // Forget it: after the next reload nothing is restored.
+    await p.click('#clear-store');
+    await p.waitForFunction(() => /cleared/.test(document.getElementById('store-status')?.textContent ?? ''));
+    await p.reload();
+    await engineReady(p);
+    await p.waitForTimeout(500);
+    assert.equal(await p.$$eval('#instances li', (l) => l.length), 0);
+    });
   });
 
   test('a running search is stored while it runs: leaving asks first, and the reload restores its best so far', async () => {
     const uid = 'ortho_10_d2723dcc';
-    const fresh = await freshPage();
-    const p = fresh.page;
-    try {
-      await p.goto(baseUrl);
-      await engineReady(p);
+    await onFreshPage(async (p) => {
       await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[0])]);
       await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
       await p.fill('#budget', '600');
@@ -809,33 +750,26 @@ describe('nonobtuse web app', () => {
       p.once('dialog', (d) => {
         dialog = d.type();
         void d.accept();
-      });
-      await p.reload();
-      assert.equal(dialog, 'beforeunload', 'leaving a running search asks first');
-      await engineReady(p);
-      await p.waitForSelector('#verdict[data-state="verified"]');
-      assert.equal(await p.getAttribute('#verdict', 'data-source'), `${source}, restored`);
-      // The restored one is the stored best: never worse than what was shown before leaving.
-      assert.ok(Number(await p.getAttribute('#verdict', 'data-steiner')) <= Number(steiner));
-      const d = await downloadText(p);
-      cliVerify(join(FIX, CHALLENGE[0]), d.file);
-      // Run numbers go on after the reload: the next run is run 2, never a second "run 1".
-      await p.fill('#budget', '1');
-      await p.click('#start');
-      await p.waitForFunction(() => /^run 2 \(/.test(document.getElementById('s-source')?.textContent ?? ''), null, { timeout: 30_000 });
-      assert.deepEqual(fresh.errors, []);
-    } finally {
-      await fresh.close();
-    }
+    });
+    await p.reload();
+    assert.equal(dialog, 'beforeunload', 'leaving a running search asks first');
+    await engineReady(p);
+    await p.waitForSelector('#verdict[data-state="verified"]');
+    assert.equal(await p.getAttribute('#verdict', 'data-source'), `${source}, restored`);
+    // The restored one is the stored best: never worse than what was shown before leaving.
+    assert.ok(Number(await p.getAttribute('#verdict', 'data-steiner')) <= Number(steiner));
+    const d = await downloadText(p);
+    cliVerify(join(FIX, CHALLENGE[0]), d.file);
+    // Run numbers go on after the reload: the next run is run 2, never a second "run 1".
+    await p.fill('#budget', '1');
+    await p.click('#start');
+    await p.waitForFunction(() => /^run 2 \(/.test(document.getElementById('s-source')?.textContent ?? ''), null, { timeout: 30_000 });
+    });
   });
 
   test('"stop at the best known count" ends the search as soon as it reaches it', async () => {
     const uid = 'ortho_10_d2723dcc';
-    const fresh = await freshPage();
-    const p = fresh.page;
-    try {
-      await p.goto(baseUrl);
-      await engineReady(p);
+    await onFreshPage(async (p) => {
       await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[0])]);
       await p.waitForSelector(`#instances li[data-uid="${uid}"]`);
       await p.fill('#budget', '600');
@@ -848,18 +782,11 @@ describe('nonobtuse web app', () => {
       await p.waitForSelector('#verdict[data-state="verified"][data-steiner="3"]');
       const elapsed = await p.textContent('#s-elapsed');
       assert.match(elapsed, /^[\d.]+ (ms|s) \/ 10 min 0 s$/, `stopped in seconds, not at the 600 s budget (${elapsed})`);
-      assert.deepEqual(fresh.errors, []);
-    } finally {
-      await fresh.close();
-    }
+    });
   });
 
   test('bad options are refused with a reason; hover styles and readouts follow the view', async () => {
-    const fresh = await freshPage();
-    const p = fresh.page;
-    try {
-      await p.goto(baseUrl);
-      await engineReady(p);
+    await onFreshPage(async (p) => {
       // The empty canvas shows no title box (dark mode showed an empty one).
       assert.equal(await p.isVisible('.top-left'), false);
       await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[2])]);
@@ -906,23 +833,16 @@ describe('nonobtuse web app', () => {
       await p.waitForFunction((b) => document.getElementById('cursor')?.textContent !== b, before, { timeout: 2000 });
       await p.keyboard.press('x');
       await p.waitForSelector(`#instances li[data-uid="${uid}"]:not([data-status="paused"])`, { timeout: 60_000 });
-      assert.deepEqual(fresh.errors, []);
-    } finally {
-      await fresh.close();
-    }
+    });
   });
 
   test('caps: a zip bomb, an oversized file and a crafted uid get clear handling; the page keeps working', async () => {
-    const fresh = await freshPage();
-    const p = fresh.page;
-    try {
-      await p.goto(baseUrl);
-      await engineReady(p);
+    await onFreshPage(async (p) => {
       // A zip whose directory says 5 × 60 MiB: refused before anything is inflated.
       const z = zipSync(Object.fromEntries([0, 1, 2, 3, 4].map((i) => [`e${i}.json`, strToU8('{}')])));
       const v = new DataView(z.buffer, z.byteOffset, z.byteLength);
       for (let i = 0; i + 46 <= z.length; i++) if (v.getUint32(i, true) === 0x02014b50) v.setUint32(i + 24, 60 * 1024 * 1024, true);
-      await dropOn(p, [{ name: 'bomb.zip', data: z }]);
+      await dropFiles([{ name: 'bomb.zip', data: z }], p);
       await p.waitForSelector('#alerts:not([hidden])');
       assert.match(await p.textContent('#alerts'), /bomb\.zip: refused: .*256 MiB/);
       // A 65 MiB file is not even read.
@@ -936,10 +856,10 @@ describe('nonobtuse web app', () => {
       inst.instance_uid = crafted;
       const sol = JSON.parse(fixture('tiny_square_4.solution.json'));
       sol.instance_uid = crafted;
-      await dropOn(p, [
+      await dropFiles([
         { name: 'crafted.instance.json', data: JSON.stringify(inst) },
         { name: 'crafted.solution.json', data: JSON.stringify(sol) },
-      ]);
+      ], p);
       await p.waitForSelector('#verdict[data-state="verified"]');
       const d = await downloadText(p);
       assert.equal(d.name, '______evil_x_y.solution.json'); // crates/model's rule, as the CLI names it
@@ -949,20 +869,13 @@ describe('nonobtuse web app', () => {
       // Still working.
       await p.setInputFiles('#file-input', [join(FIX, CHALLENGE[0])]);
       await p.waitForSelector('#instances li[data-uid="ortho_10_d2723dcc"]');
-      assert.deepEqual(fresh.errors, []);
-    } finally {
-      await fresh.close();
-    }
+    });
   });
 
   for (const [label, viewport] of [['phone 390×844', { width: 390, height: 844 }], ['desktop 1440×900', { width: 1440, height: 900 }]]) {
     test(`layout on a ${label}: full-width canvas, nothing off-screen; the gallery loads an example without a file`, async () => {
       const phone = viewport.width < 800;
-      const fresh = await freshPage(viewport, phone ? { hasTouch: true, isMobile: true, deviceScaleFactor: 2 } : {});
-      const p = fresh.page;
-      try {
-        await p.goto(baseUrl);
-        await engineReady(p);
+      await onFreshPage(async (p) => {
         // Gallery: an example instance, no file of one's own.
         await p.selectOption('#gallery', { index: 3 });
         const example = await p.$eval('#gallery', (s) => s.value);
@@ -999,7 +912,7 @@ describe('nonobtuse web app', () => {
         const drop = await p.locator('#drop').boundingBox();
         const overlap = !(tools.y >= drop.y + drop.height || drop.y >= tools.y + tools.height || tools.x >= drop.x + drop.width || drop.x >= tools.x + tools.width);
         assert.equal(overlap, false, 'toolbar and drop zone do not overlap');
-        await inkOf(p);
+        await inkAtLeast(0.001, 'the canvas shows the example', p);
         await p.screenshot({ path: join(OUT, `layout-${viewport.width}x${viewport.height}.png`), fullPage: true });
         if (phone) {
           // Touch: a one-finger drag pans the view (the exported SVG moves).
@@ -1022,10 +935,7 @@ describe('nonobtuse web app', () => {
           const width = Math.max(...xs) - Math.min(...xs);
           assert.ok(width > canvas.width * 1.2, `pinch zoomed in: boundary ${width} px wide in a ${canvas.width} px canvas`);
         }
-        assert.deepEqual(fresh.errors, []);
-      } finally {
-        await fresh.close();
-      }
+      }, { viewport, extra: phone ? { hasTouch: true, isMobile: true, deviceScaleFactor: 2 } : {} });
     });
   }
 
