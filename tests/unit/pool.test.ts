@@ -1,41 +1,11 @@
 import { describe, expect, it } from 'vitest';
-import { SolverPool, WorkerRpc, type WorkerLike, poolSize } from '../../web/src/worker/pool';
-import type { Reply, Request } from '../../web/src/worker/protocol';
-import { PACES } from '../../web/src/worker/protocol';
-
-class FakeWorker implements WorkerLike {
-  static all: FakeWorker[] = [];
-  sent: Request[] = [];
-  terminated = false;
-  onmessage: ((ev: { data: Reply }) => void) | null = null;
-  onerror: ((ev: { message?: string }) => void) | null = null;
-  constructor() {
-    FakeWorker.all.push(this);
-  }
-  postMessage(msg: Request): void {
-    this.sent.push(msg);
-  }
-  terminate(): void {
-    this.terminated = true;
-  }
-  reply(r: Reply): void {
-    this.onmessage?.({ data: r });
-  }
-  solving(): number[] {
-    return this.sent.flatMap((m) => (m.type === 'solve' ? [m.id] : []));
-  }
-}
+import { SolverPool, WorkerRpc, poolSize } from '../../web/src/worker/pool';
+import { PACES, type Reply } from '../../web/src/worker/protocol';
+import { FakeWorker, emptySnapshot } from './fake-worker';
 
 const pace = PACES[3]!.pace;
 const progress = { phase: 'improve' as const, steiner: 1, obtuse: 0, bestSteiner: 1, elapsedMs: 5, steps: 3, firstFeasibleMs: 1, done: false };
-const snapshot = () => ({
-  positions: new Float64Array(),
-  triangles: new Uint32Array(),
-  obtuse: new Uint8Array(),
-  constrainedEdges: new Uint32Array(),
-  numInput: 0,
-  changed: new Uint32Array(),
-});
+const snapshot = emptySnapshot;
 const spec = (id: number) => ({ id, instanceJson: `{"id":${id}}`, options: { seed: 1, timeLimitMs: 100 }, paused: false });
 
 function setup(size: number) {

@@ -4,8 +4,9 @@ import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import init, { Solver, planExchange, runMeta, verifyAndDraw } from '../../web/src/wasm/nonobtuse_wasm.js';
 import { type BestSummary, compareBest, groupSeeds, planSummary } from '../../web/src/worker/portfolio';
-import { SolverPool, type WorkerLike } from '../../web/src/worker/pool';
+import { SolverPool } from '../../web/src/worker/pool';
 import { type MemberSummary, PACES, type Progress, type Reply, type Request, type Verified } from '../../web/src/worker/protocol';
+import { FakeWorker, emptySnapshot } from './fake-worker';
 
 const root = new URL('../../', import.meta.url);
 const read = (path: string): string => readFileSync(new URL(path, root), 'utf8');
@@ -66,38 +67,16 @@ describe('planExchange (Rust portfolio::plan through wasm)', () => {
 
 // --- the pool running rounds against workers that answer with the real wasm module -----------
 
-class FakeWorker implements WorkerLike {
-  static all: FakeWorker[] = [];
-  sent: Request[] = [];
-  onmessage: ((ev: { data: Reply }) => void) | null = null;
-  onerror: ((ev: { message?: string }) => void) | null = null;
-  constructor() {
-    FakeWorker.all.push(this);
-  }
-  postMessage(msg: Request): void {
-    this.sent.push(msg);
-    // Stateless requests are answered by the wasm module, as solver.worker.ts does.
+/** Answers the stateless requests with the wasm module, as solver.worker.ts does. */
+class AnsweringWorker extends FakeWorker {
+  protected override answer(msg: Request): void {
     if (msg.type === 'plan') this.reply({ type: 'planned', id: msg.id, round: msg.round, actions: planExchange(msg.reports) });
     if (msg.type === 'meta') this.reply({ type: 'meta', id: msg.id, solutionJson: runMeta(msg.solutionJson, msg.run) });
-  }
-  terminate(): void {}
-  reply(r: Reply): void {
-    this.onmessage?.({ data: r });
-  }
-  of<T extends Request['type']>(type: T): Extract<Request, { type: T }>[] {
-    return this.sent.filter((m): m is Extract<Request, { type: T }> => m.type === type);
   }
 }
 
 const progress: Progress = { phase: 'improve', steiner: 1, obtuse: 0, bestSteiner: 1, elapsedMs: 5, steps: 3, firstFeasibleMs: 1, done: false };
-const snapshot = () => ({
-  positions: new Float64Array(),
-  triangles: new Uint32Array(),
-  obtuse: new Uint8Array(),
-  constrainedEdges: new Uint32Array(),
-  numInput: 0,
-  changed: new Uint32Array(),
-});
+const snapshot = emptySnapshot;
 function verified(steiner: number, obt: number): Verified {
   return {
     report: { instance_uid: 't', valid: true, steiner_points: steiner, triangles: 1, obtuse_triangles: obt, obtuse: [], errors: [] },
@@ -122,7 +101,7 @@ function setup(size: number) {
   FakeWorker.all = [];
   const replies: [number, Reply][] = [];
   const pool = new SolverPool(
-    () => new FakeWorker(),
+    () => new AnsweringWorker(),
     size,
     { reply: (id, r) => replies.push([id, r]), crashed: () => {} },
     PACES[3]!.pace,
@@ -208,7 +187,7 @@ describe('portfolio meta from Rust', () => {
     // the pool collects the members' results and has a worker's wasm module write the meta
     FakeWorker.all = [];
     const replies: Reply[] = [];
-    const pool = new SolverPool(() => new FakeWorker(), 2, { reply: (_, r) => replies.push(r), crashed: () => {} }, PACES[3]!.pace, {
+    const pool = new SolverPool(() => new AnsweringWorker(), 2, { reply: (_, r) => replies.push(r), crashed: () => {} }, PACES[3]!.pace, {
       portfolio: true,
       exchangeMs: 0,
     });
