@@ -15,7 +15,8 @@
 //! assert_eq!(angle_at(&a, &b, &c), AngleClass::Right);
 //! ```
 //!
-//! *See also* [`number`] for the CG:SHOP `"p/q"` coordinate syntax.
+//! *See also* [`number`] for the CG:SHOP `"p/q"` coordinate syntax, and [`staged`] for
+//! integer formulas written once and evaluated in the cheapest exact width.
 
 #![deny(rustdoc::broken_intra_doc_links)]
 #![warn(missing_docs)]
@@ -23,6 +24,7 @@
 pub mod number;
 mod point;
 mod predicates;
+pub mod staged;
 
 pub use num_bigint::BigInt;
 pub use num_rational::BigRational;

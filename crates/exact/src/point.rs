@@ -11,6 +11,7 @@ use num_rational::BigRational;
 use num_traits::{One, PrimInt, Signed, ToPrimitive, Zero};
 
 use crate::number::format_rational;
+use crate::staged::{self, Formula, Int};
 
 /// Integers below this magnitude take the `i128` fast path: differences stay below 2^63 and
 /// products of two differences below 2^126.
@@ -300,6 +301,22 @@ impl Point {
         Some(Point::from_homogeneous_small(x, y, w))
     }
 
+    /// [`Point::from_homogeneous`] on `i64` entries (any sign of `w`); `None` when `w` is
+    /// zero. The same point, without building big integers.
+    pub(crate) fn from_homogeneous_i64_signed(x: i64, y: i64, w: i64) -> Option<Point> {
+        if w == 0 {
+            return None;
+        }
+        if x == i64::MIN || y == i64::MIN || w == i64::MIN {
+            return Point::from_homogeneous_i128(x.into(), y.into(), w.into());
+        }
+        Some(if w < 0 {
+            Point::from_homogeneous_i64(-x, -y, -w)
+        } else {
+            Point::from_homogeneous_i64(x, y, w)
+        })
+    }
+
     /// [`Point::from_homogeneous`] for `w > 0` and magnitudes below [`NORM_LIMIT`]: the same
     /// reductions in machine integers, so the result is the same canonical point.
     fn from_homogeneous_small(x: i128, y: i128, w: i128) -> Point {
@@ -465,21 +482,11 @@ impl Point {
 
     /// The midpoint of `a` and `b`.
     pub fn midpoint(a: &Point, b: &Point) -> Point {
-        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (a.hsmall(), b.hsmall()) {
-            // Products of entries below 2^31 are below 2^62, their sums below 2^63.
-            let (x, y, w) = (ax * bw + bx * aw, ay * bw + by * aw, 2 * aw * bw);
-            return Point::from_homogeneous_i64(x, y, w);
-        }
-        if let (Some([ax, ay, aw]), Some([bx, by, bw])) = (a.hmid(), b.hmid()) {
-            // Products of entries below 2^62 are below 2^124, their sums below 2^126.
-            let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
-            let (x, y, w) = (m(ax, bw) + m(bx, aw), m(ay, bw) + m(by, aw), 2 * m(aw, bw));
-            return Point::from_homogeneous_small(x, y, w);
-        }
-        let x = a.hx() * b.hw() + b.hx() * a.hw();
-        let y = a.hy() * b.hw() + b.hy() * a.hw();
-        let w = BigInt::from(2) * a.hw() * b.hw();
-        Point::from_homogeneous(x, y, w).expect("positive weights")
+        staged::evaluate(&Midpoint, staged::homogeneous_small(&[a, b]), || {
+            staged::homogeneous_big(&[a, b])
+        })
+        .point(0, 1, 2)
+        .expect("positive weights")
     }
 
     /// `a + t (b - a)`.
@@ -489,28 +496,18 @@ impl Point {
     /// operation.
     pub fn lerp(a: &Point, b: &Point, t: &BigRational) -> Point {
         let (n, d) = (t.numer(), t.denom());
-        if let (Some(ha), Some(hb), Some(n), Some(d)) = (a.hmid(), b.hmid(), n.to_i64(), d.to_i64())
-            && let Some(p) = Point::lerp_i128(ha, hb, n, d)
-        {
-            return p;
-        }
-        let ((ax, ay, aw), (bx, by, bw)) = (a.homogeneous(), b.homogeneous());
-        let s = bw * d;
-        let x = ax * &s + n * (bx * aw - ax * bw);
-        let y = ay * &s + n * (by * aw - ay * bw);
-        Point::from_homogeneous(x, y, aw * s).expect("positive weights")
-    }
-
-    /// [`Point::lerp`] in checked `i128` arithmetic; `None` when an intermediate overflows.
-    fn lerp_i128([ax, ay, aw]: [i64; 3], [bx, by, bw]: [i64; 3], n: i64, d: i64) -> Option<Point> {
-        let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
-        // Entries below 2^62: differences of two products are below 2^125.
-        let (dx, dy) = (m(bx, aw) - m(ax, bw), m(by, aw) - m(ay, bw));
-        let s = m(bw, d);
-        let n = i128::from(n);
-        let x = s.checked_mul(ax.into())?.checked_add(n.checked_mul(dx)?)?;
-        let y = s.checked_mul(ay.into())?.checked_add(n.checked_mul(dy)?)?;
-        Point::from_homogeneous_i128(x, y, s.checked_mul(aw.into())?)
+        let small = match (a.hmid(), b.hmid(), n.to_i64(), d.to_i64()) {
+            (Some([ax, ay, aw]), Some([bx, by, bw]), Some(n), Some(d)) => {
+                Some([ax, ay, aw, bx, by, bw, n, d])
+            }
+            _ => None,
+        };
+        staged::evaluate(&Lerp, small, || {
+            let [ax, ay, aw, bx, by, bw] = staged::homogeneous_big(&[a, b]);
+            [ax, ay, aw, bx, by, bw, n.clone(), d.clone()]
+        })
+        .point(0, 1, 2)
+        .expect("positive weights")
     }
 
     /// The parameter `t` of the orthogonal projection of `p` onto the line through `a` and `b`
@@ -728,6 +725,33 @@ impl fmt::Display for Point {
             write!(f, " ≈ ({:.6}, {:.6})", self.approx[0], self.approx[1])?;
         }
         Ok(())
+    }
+}
+
+/// `2·midpoint(a, b)` over `2·Wa·Wb`: inputs `[Xa, Ya, Wa, Xb, Yb, Wb]`, outputs `[X, Y, W]`.
+struct Midpoint;
+impl Formula<6, 3> for Midpoint {
+    fn eval<T: Int>(&self, [ax, ay, aw, bx, by, bw]: [T; 6]) -> [T; 3] {
+        [
+            ax * bw.clone() + bx * aw.clone(),
+            ay * bw.clone() + by * aw.clone(),
+            T::from(2) * aw * bw,
+        ]
+    }
+}
+
+/// [`Point::lerp`]'s formula: inputs `[Xa, Ya, Wa, Xb, Yb, Wb, n, d]`, outputs `[X, Y, W]`.
+struct Lerp;
+impl Formula<8, 3> for Lerp {
+    fn eval<T: Int>(&self, [ax, ay, aw, bx, by, bw, n, d]: [T; 8]) -> [T; 3] {
+        let dx = bx * aw.clone() - ax.clone() * bw.clone();
+        let dy = by * aw.clone() - ay.clone() * bw.clone();
+        let s = bw * d;
+        [
+            ax * s.clone() + n.clone() * dx,
+            ay * s.clone() + n * dy,
+            aw * s,
+        ]
     }
 }
 

@@ -3,8 +3,8 @@
 //! cap on candidate coordinates. Everything here is exact (rationals); float heuristics live
 //! in [`crate::screen`] and [`crate::snap`].
 
-use nonobtuse_exact::{BigInt, BigRational, Orientation, Point, orient, simplest_between};
-use num_traits::Zero;
+use nonobtuse_exact::staged::{self, Formula, Int};
+use nonobtuse_exact::{BigRational, Orientation, Point, orient, simplest_between};
 
 /// Candidates larger than this (bits of all numerators and denominators) are dropped unless
 /// nothing else is available.
@@ -19,63 +19,38 @@ pub fn foot_inside(p: &Point, a: &Point, b: &Point) -> Option<Point> {
 ///
 /// In homogeneous integers, with b′ = (B − A)·Wa·Wb, c′ = (C − A)·Wa·Wc, K = b′ × c′,
 /// |b′|² and |c′|²: x = (2K·Wb·Wc·Xa + c′y·|b′|²·Wc − b′y·|c′|²·Wb) / (2K·Wa·Wb·Wc), and y
-/// likewise; one reduction at the end instead of one per rational operation.
+/// likewise; one reduction at the end instead of one per rational operation, in the
+/// narrowest integers that provably hold it ([`staged`]).
 pub fn circumcenter(a: &Point, b: &Point, c: &Point) -> Option<Point> {
-    if let (Some(pa), Some(pb), Some(pc)) = (
-        a.homogeneous_i64(),
-        b.homogeneous_i64(),
-        c.homogeneous_i64(),
-    ) && let Some(r) = circumcenter_i128(pa, pb, pc)
-    {
-        return r;
-    }
-    let h = |p: &Point| {
-        let (x, y, w) = p.homogeneous();
-        [x.clone(), y.clone(), w.clone()]
-    };
-    let ([ax, ay, aw], [bx, by, bw], [cx, cy, cw]) = (h(a), h(b), h(c));
-    let (bx, by) = (&bx * &aw - &ax * &bw, &by * &aw - &ay * &bw);
-    let (cx, cy) = (&cx * &aw - &ax * &cw, &cy * &aw - &ay * &cw);
-    let k = &bx * &cy - &by * &cx;
-    if k.is_zero() {
-        return None;
-    }
-    let (b2, c2) = (&bx * &bx + &by * &by, &cx * &cx + &cy * &cy);
-    let k2 = BigInt::from(2) * k * &bw * &cw;
-    let x = &k2 * &ax + &cy * &b2 * &cw - &by * &c2 * &bw;
-    let y = &k2 * &ay + &bx * &c2 * &bw - &cx * &b2 * &cw;
-    Point::from_homogeneous(x, y, k2 * aw)
+    let pts = [a, b, c];
+    // K = 0 (collinear) makes W = 0, and then there is no point.
+    staged::evaluate(&Circumcentre, staged::homogeneous_small(&pts), || {
+        staged::homogeneous_big(&pts)
+    })
+    .point(0, 1, 2)
 }
 
-/// [`circumcenter`] in checked `i128` arithmetic; `None` when an intermediate overflows
-/// (then the big-integer path decides), else the same answer.
-fn circumcenter_i128(
-    [ax, ay, aw]: [i64; 3],
-    [bx, by, bw]: [i64; 3],
-    [cx, cy, cw]: [i64; 3],
-) -> Option<Option<Point>> {
-    let m = |p: i64, q: i64| i128::from(p) * i128::from(q);
-    // Entries below 2^62: each difference of two products is below 2^125.
-    let (bx, by) = (m(bx, aw) - m(ax, bw), m(by, aw) - m(ay, bw));
-    let (cx, cy) = (m(cx, aw) - m(ax, cw), m(cy, aw) - m(ay, cw));
-    let k = bx.checked_mul(cy)?.checked_sub(by.checked_mul(cx)?)?;
-    if k == 0 {
-        return Some(None);
+/// [`circumcenter`]'s formula: inputs `[Xa, Ya, Wa, Xb, Yb, Wb, Xc, Yc, Wc]`, outputs
+/// `[X, Y, W]`.
+struct Circumcentre;
+impl Formula<9, 3> for Circumcentre {
+    fn eval<T: Int>(&self, [ax, ay, aw, bx, by, bw, cx, cy, cw]: [T; 9]) -> [T; 3] {
+        let (bx, by) = (
+            bx * aw.clone() - ax.clone() * bw.clone(),
+            by * aw.clone() - ay.clone() * bw.clone(),
+        );
+        let (cx, cy) = (
+            cx * aw.clone() - ax.clone() * cw.clone(),
+            cy * aw.clone() - ay.clone() * cw.clone(),
+        );
+        let k = bx.clone() * cy.clone() - by.clone() * cx.clone();
+        let b2 = bx.clone() * bx.clone() + by.clone() * by.clone();
+        let c2 = cx.clone() * cx.clone() + cy.clone() * cy.clone();
+        let k2 = T::from(2) * k * bw.clone() * cw.clone();
+        let x = k2.clone() * ax + cy * b2.clone() * cw.clone() - by * c2.clone() * bw.clone();
+        let y = k2.clone() * ay + bx * c2 * bw - cx * b2 * cw;
+        [x, y, k2 * aw]
     }
-    let sq = |u: i128, v: i128| u.checked_mul(u)?.checked_add(v.checked_mul(v)?);
-    let (b2, c2) = (sq(bx, by)?, sq(cx, cy)?);
-    let (bw, cw, aw) = (i128::from(bw), i128::from(cw), i128::from(aw));
-    let k2 = k.checked_mul(2)?.checked_mul(bw)?.checked_mul(cw)?;
-    let term = |u: i128, s: i128, w: i128| u.checked_mul(s)?.checked_mul(w);
-    let x = k2
-        .checked_mul(i128::from(ax))?
-        .checked_add(term(cy, b2, cw)?)?
-        .checked_sub(term(by, c2, bw)?)?;
-    let y = k2
-        .checked_mul(i128::from(ay))?
-        .checked_add(term(bx, c2, bw)?)?
-        .checked_sub(term(cx, b2, cw)?)?;
-    Some(Point::from_homogeneous_i128(x, y, k2.checked_mul(aw)?))
 }
 
 /// `p` is strictly inside the triangle abc (any orientation).
@@ -111,6 +86,7 @@ pub fn simplest_on_segment(
 mod tests {
     use super::*;
     use nonobtuse_exact::{AngleClass, angle_at};
+    use num_traits::Zero;
 
     fn p(x: i64, y: i64) -> Point {
         Point::from_i64(x, y)

@@ -4,8 +4,8 @@
 //! [`center_candidates`], whose [`CentreEffort`] says which arrangement vertices each phase
 //! builds.
 
-use nonobtuse_exact::{AngleClass, BigInt, Orientation, Point, angle_at, orient};
-use num_traits::Zero;
+use nonobtuse_exact::staged::{self, Formula, Int};
+use nonobtuse_exact::{AngleClass, Orientation, Point, angle_at, orient};
 
 use crate::geom::{MAX_CANDIDATE_BITS, poly_scale};
 use crate::screen::{Disk, dot, in_all_f, sub, violations_f64};
@@ -43,56 +43,99 @@ pub(crate) enum Recipe {
     Foot(usize),
 }
 
-/// Slab side `s` of the polygon as integers `(a, b, c)` of the line `a·x + b·y = c`: the
-/// line through the start (even `s`) or end (odd `s`) of edge `s / 2`, normal to the edge.
-fn slab_line(poly: &[Point], s: usize) -> (BigInt, BigInt, BigInt) {
+/// The edge `(p, q)` of slab side `s` and the vertex `at` it passes through: the start
+/// (even `s`) or end (odd `s`) of edge `s / 2`.
+fn slab_side(poly: &[Point], s: usize) -> (&Point, &Point, &Point) {
     let m = poly.len();
     let e = s / 2;
     let (p, q) = (&poly[e], &poly[(e + 1) % m]);
-    let at = if s.is_multiple_of(2) { p } else { q };
-    let ((px, py, pw), (qx, qy, qw)) = (p.homogeneous(), q.homogeneous());
-    let (ax, ay, aw) = at.homogeneous();
-    let nx = qx * pw - px * qw;
-    let ny = qy * pw - py * qw;
-    let c = &nx * ax + &ny * ay;
-    (nx * aw, ny * aw, c)
+    (p, q, if s.is_multiple_of(2) { p } else { q })
 }
 
-/// The exact point a recipe describes (homogeneous integer arithmetic, one reduction at
-/// the end); `None` when it degenerates.
+/// The slab side through `A` normal to the edge `(P, Q)` as integers `(a, b, c)` of the line
+/// `a·x + b·y = c`, from homogeneous entries: `n = Q·Wp − P·Wq`, `(n·Wa, n·A)`.
+fn slab_line<T: Int>([px, py, pw, qx, qy, qw, ax, ay, aw]: [T; 9]) -> (T, T, T) {
+    let nx = qx * pw.clone() - px * qw.clone();
+    let ny = qy * pw - py * qw;
+    let c = nx.clone() * ax + ny.clone() * ay;
+    (nx * aw.clone(), ny * aw, c)
+}
+
+/// [`Recipe::Lines`]: the intersection of two slab sides by Cramer's rule. Inputs: the
+/// entries of `(P, Q, A)` of each side, outputs `[X, Y, W]`.
+struct SlabsMeet;
+impl Formula<18, 3> for SlabsMeet {
+    fn eval<T: Int>(&self, v: [T; 18]) -> [T; 3] {
+        let half = |k: usize| std::array::from_fn(|i| v[9 * k + i].clone());
+        let (a1, b1, c1) = slab_line(half(0));
+        let (a2, b2, c2) = slab_line(half(1));
+        let det = a1.clone() * b2.clone() - b1.clone() * a2.clone();
+        let x = c1.clone() * b2 - b1 * c2.clone();
+        let y = a1 * c2 - c1 * a2;
+        [x, y, det]
+    }
+}
+
+/// [`Recipe::LineCircle`]: the second intersection of the line through `V` normal to the
+/// edge `(P, Q)` with the circle of diameter `UW`, which passes through `V`: `x = V + t·d`
+/// with `d = (−n_y, n_x)` and `t = −((V − U) + (V − W))·d / |d|²`, the other root being
+/// `t = 0`. Scaling `d` leaves the point unchanged, so `n` is used unscaled. Inputs: the
+/// entries of `P, Q, V, U, W`; outputs `[X, Y, W, g·d]` (no point when `g·d` or `W` is zero).
+struct SlabMeetsCircle;
+impl Formula<15, 4> for SlabMeetsCircle {
+    fn eval<T: Int>(
+        &self,
+        [px, py, pw, qx, qy, qw, vx, vy, vw, ux, uy, uw, wx, wy, ww]: [T; 15],
+    ) -> [T; 4] {
+        let nx = qx * pw.clone() - px * qw.clone();
+        let ny = qy * pw - py * qw;
+        let (dx, dy) = (-ny, nx);
+        let dd = dx.clone() * dx.clone() + dy.clone() * dy.clone();
+        let uww = uw.clone() * ww.clone();
+        let k = vw.clone() * uww.clone();
+        let two = || T::from(2);
+        let gx = two() * vx.clone() * uww.clone()
+            - ux * vw.clone() * ww.clone()
+            - wx * vw.clone() * uw.clone();
+        let gy = two() * vy.clone() * uww.clone() - uy * vw.clone() * ww - wy * vw * uw;
+        let gd = gx * dx.clone() + gy * dy.clone();
+        let x = vx * uww.clone() * dd.clone() - gd.clone() * dx;
+        let y = vy * uww * dd.clone() - gd.clone() * dy;
+        [x, y, k * dd, gd]
+    }
+}
+
+/// The exact point a recipe describes (homogeneous integer arithmetic in the narrowest
+/// width that provably holds it, one reduction at the end); `None` when it degenerates.
 pub(crate) fn build_recipe(poly: &[Point], r: Recipe) -> Option<Point> {
+    build_recipe_in(poly, r, true)
+}
+
+/// [`build_recipe`], in big integers only unless `machine` (the tests' reference).
+fn build_recipe_in(poly: &[Point], r: Recipe, machine: bool) -> Option<Point> {
     let m = poly.len();
+    fn small<const N: usize>(machine: bool, pts: &[&Point]) -> Option<[i64; N]> {
+        machine.then(|| staged::homogeneous_small(pts)).flatten()
+    }
     match r {
         Recipe::Lines(i, j) => {
-            let (a1, b1, c1) = slab_line(poly, i);
-            let (a2, b2, c2) = slab_line(poly, j);
-            let det = &a1 * &b2 - &b1 * &a2;
-            let x = &c1 * &b2 - &b1 * &c2;
-            let y = &a1 * &c2 - &c1 * &a2;
-            Point::from_homogeneous(x, y, det)
+            let ((p1, q1, a1), (p2, q2, a2)) = (slab_side(poly, i), slab_side(poly, j));
+            let pts = [p1, q1, a1, p2, q2, a2];
+            staged::evaluate(&SlabsMeet, small(machine, &pts), || {
+                staged::homogeneous_big(&pts)
+            })
+            .point(0, 1, 2)
         }
         Recipe::LineCircle(s, v, u, w) => {
-            // x = p + t·d on the circle with diameter uw, where p is on it too:
-            // t = −((p − u) + (p − w))·d / |d|², the other root being t = 0.
-            let (nx, ny, _) = slab_line(poly, s);
-            let (dx, dy) = (-ny, nx);
-            let dd = &dx * &dx + &dy * &dy;
-            let ((px, py, pw), (ux, uy, uw), (wx, wy, ww)) = (
-                poly[v].homogeneous(),
-                poly[u].homogeneous(),
-                poly[w].homogeneous(),
-            );
-            let uww = uw * ww;
-            let k = pw * &uww;
-            let gx = BigInt::from(2) * px * &uww - ux * pw * ww - wx * pw * uw;
-            let gy = BigInt::from(2) * py * &uww - uy * pw * ww - wy * pw * uw;
-            let gd = &gx * &dx + &gy * &dy;
-            if gd.is_zero() || dd.is_zero() {
+            let (p, q, _) = slab_side(poly, s);
+            let pts = [p, q, &poly[v], &poly[u], &poly[w]];
+            let r = staged::evaluate(&SlabMeetsCircle, small(machine, &pts), || {
+                staged::homogeneous_big(&pts)
+            });
+            if r.is_zero(3) {
                 return None;
             }
-            let x = px * &uww * &dd - &gd * &dx;
-            let y = py * &uww * &dd - &gd * &dy;
-            Point::from_homogeneous(x, y, k * dd)
+            r.point(0, 1, 2)
         }
         Recipe::Foot(i) => Point::foot(&poly[i], &poly[(i + m - 1) % m], &poly[(i + 1) % m]),
     }
@@ -116,8 +159,10 @@ pub(crate) fn center_recipes(pf: &[(f64, f64)]) -> Vec<(Recipe, (f64, f64))> {
         let e = s / 2;
         sub(pf[(e + 1) % m], pf[e])
     };
-    let mut recipes: Vec<(Recipe, (f64, f64))> = Vec::new();
     let ns = 2 * m;
+    // Every pair of slab sides, two circles per side, one foot per vertex: no regrowth.
+    let mut recipes: Vec<(Recipe, (f64, f64))> =
+        Vec::with_capacity(ns * ns.saturating_sub(1) / 2 + 2 * ns + m);
     for i in 0..ns {
         for j in i + 1..ns {
             let (n1, n2) = (snormal(i), snormal(j));
@@ -283,6 +328,7 @@ mod tests {
     use super::*;
     use crate::strategy::{CONSTRUCTION_CANDIDATES, REPAIR_CANDIDATES};
     use nonobtuse_exact::BigRational;
+    use num_traits::Zero;
 
     fn p(x: i64, y: i64) -> Point {
         Point::from_i64(x, y)
@@ -341,6 +387,47 @@ mod tests {
             }
         }
         assert!(built > 2 * m, "most recipes are non-degenerate: {built}");
+    }
+
+    /// The machine-integer stages build the same points as big integers alone, for vertices
+    /// from small integers to rationals whose entries reach 2^62 (every stage and the
+    /// overflow fallbacks; debug builds check every machine operation for overflow).
+    #[test]
+    fn machine_stages_build_the_big_integer_points() {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |m: i64| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % (2 * m as u64)) as i64 - m
+        };
+        let sizes = [40, 1 << 12, 1 << 24, 1 << 40, 1 << 61];
+        let dens = [1, 1, 7, 1 << 16, 1 << 40];
+        let (mut built, mut none) = (0, 0);
+        for i in 0..300 {
+            let (m, dm) = (sizes[i % 5], dens[i / 5 % 5]);
+            let mut pt = || {
+                let d = |v: i64| v.abs().max(1);
+                Point::from_ratios(next(m), d(next(dm)), next(m), d(next(dm))).unwrap()
+            };
+            let mut poly: Vec<Point> = (0..4).map(|_| pt()).collect();
+            if i % 4 == 0 {
+                // A triangle with a repeated vertex: degenerate recipes.
+                poly[2] = poly[1].clone();
+                poly.truncate(3);
+            }
+            let pf: Vec<(f64, f64)> = poly.iter().map(|x| x.to_f64()).collect();
+            for (r, _) in center_recipes(&pf) {
+                let got = build_recipe(&poly, r);
+                assert_eq!(got, build_recipe_in(&poly, r, false), "{poly:?}");
+                if got.is_some() {
+                    built += 1;
+                } else {
+                    none += 1;
+                }
+            }
+        }
+        assert!(built > 1000 && none > 0, "{built} built, {none} degenerate");
     }
 
     #[test]
