@@ -8,7 +8,7 @@
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 use thiserror::Error;
 
 /// Longest digit string accepted in one part of a coordinate. Longer numbers are refused
@@ -153,6 +153,14 @@ fn simplest_open_nonnegative(lo: &BigRational, hi: Option<&BigRational>) -> BigR
 /// assert_eq!(format_rational(&simplest_between(&lo, &hi).unwrap()), "1/3");
 /// ```
 pub fn simplest_between(lo: &BigRational, hi: &BigRational) -> Option<BigRational> {
+    if let (Some(a), Some(b), Some(c), Some(d)) = (
+        lo.numer().to_i64(),
+        lo.denom().to_i64(),
+        hi.numer().to_i64(),
+        hi.denom().to_i64(),
+    ) {
+        return simplest_between_i64(a, b, c, d);
+    }
     if lo >= hi {
         return None;
     }
@@ -163,6 +171,43 @@ pub fn simplest_between(lo: &BigRational, hi: &BigRational) -> Option<BigRationa
         return Some(-simplest_open_nonnegative(&-hi, Some(&-lo)));
     }
     Some(simplest_open_nonnegative(lo, Some(hi)))
+}
+
+/// [`simplest_between`] for `lo = a/b` and `hi = c/d` (reduced, `b, d > 0`) in machine
+/// integers: the same recursion, so the same (unique) rational, without big-integer steps.
+fn simplest_between_i64(a: i64, b: i64, c: i64, d: i64) -> Option<BigRational> {
+    let (a, b, c, d) = (i128::from(a), i128::from(b), i128::from(c), i128::from(d));
+    if a * d >= c * b {
+        return None;
+    }
+    let (p, q) = if a < 0 && c > 0 {
+        (0, 1)
+    } else if c <= 0 {
+        let (p, q) = simplest_open_nonnegative_i128(-c, d, Some((-a, b)));
+        (-p, q)
+    } else {
+        simplest_open_nonnegative_i128(a, b, Some((c, d)))
+    };
+    // Continued-fraction convergents are reduced, with positive denominators.
+    Some(BigRational::new_raw(p.into(), q.into()))
+}
+
+/// [`simplest_open_nonnegative`] for `lo = a/b`, `hi = c/d` (`None`: +∞), `a >= 0`,
+/// `b, d > 0`, entries below 2^63: every value in the recursion (the partial quotients'
+/// remainders, and the convergents, which are at most the answer, itself at most the mediant
+/// `(a + c) / (b + d)`) stays below 2^64, every product below 2^127.
+fn simplest_open_nonnegative_i128(a: i128, b: i128, hi: Option<(i128, i128)>) -> (i128, i128) {
+    let floor = a / b;
+    let next = floor + 1;
+    let Some((c, d)) = hi.filter(|&(c, d)| next * d >= c) else {
+        return (next, 1);
+    };
+    // lo, hi in [floor, floor + 1]: continue with the reciprocals of the fractional parts.
+    let (lo_frac, hi_frac) = (a - floor * b, c - floor * d);
+    let new_hi = (lo_frac != 0).then_some((b, lo_frac));
+    let (p, q) = simplest_open_nonnegative_i128(d, hi_frac, new_hi);
+    // floor + 1 / (p / q)
+    (floor * p + q, p)
 }
 
 /// The simplest rational in the closed interval `[lo, hi]`; `None` when `lo > hi`.
@@ -259,6 +304,39 @@ mod tests {
             parse_rational(&long),
             Err(ParseNumberError::TooLong(MAX_DIGITS + 1))
         );
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn simplest_in_machine_integers_is_the_big_one(
+            a in proptest::prelude::any::<i64>(), b in 1i64..=i64::MAX,
+            c in proptest::prelude::any::<i64>(), d in 1i64..=i64::MAX,
+            small in 0u32..62,
+        ) {
+            // Small and full-width entries, both orders, intervals around and beside zero.
+            for (a, b, c, d) in [(a, b, c, d), (a >> small, b >> small, c >> small, d >> small)] {
+                let (b, d) = (b.max(1), d.max(1));
+                let (lo, hi) = (BigRational::new(a.into(), b.into()), BigRational::new(c.into(), d.into()));
+                for (lo, hi) in [(&lo, &hi), (&hi, &lo)] {
+                    let big = if lo >= hi {
+                        None
+                    } else if lo.is_negative() && hi.is_positive() {
+                        Some(BigRational::zero())
+                    } else if !hi.is_positive() {
+                        Some(-simplest_open_nonnegative(&-hi, Some(&-lo)))
+                    } else {
+                        Some(simplest_open_nonnegative(lo, Some(hi)))
+                    };
+                    let got = simplest_between(lo, hi);
+                    proptest::prop_assert_eq!(&got, &big);
+                    if let Some(g) = got {
+                        // Reduced with a positive denominator, as `BigRational::new` leaves it.
+                        proptest::prop_assert_eq!(BigRational::new(g.numer().clone(), g.denom().clone()), g.clone());
+                        proptest::prop_assert!(g.denom().is_positive());
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -252,12 +252,16 @@ pub(crate) fn center_candidates(
     let pf: Vec<(f64, f64)> = poly.iter().map(|p| p.to_f64()).collect();
     let scale = poly_scale(poly);
     let recipes = center_recipes(&pf);
-    let mut scored: Vec<(usize, usize)> = recipes
-        .iter()
-        .enumerate()
-        .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite() && in_all_f(*x, need))
-        .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k))
-        .collect();
+    // Sized once: most recipes pass the screen, and regrowth is a large share of the
+    // allocator's work here.
+    let mut scored: Vec<(usize, usize)> = Vec::with_capacity(recipes.len());
+    scored.extend(
+        recipes
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, x))| x.0.is_finite() && x.1.is_finite() && in_all_f(*x, need))
+            .map(|(k, (_, x))| (violations_f64(*x, &pf, 1e-9), k)),
+    );
     // The recipe indices are distinct, so the order is total.
     scored.sort_unstable();
     let Some(&(best, _)) = scored.first() else {
