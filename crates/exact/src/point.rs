@@ -535,56 +535,15 @@ impl Point {
     /// In homogeneous integers, with d = (b − a)·Wa·Wb and e = (p − a)·Wp·Wa:
     /// t = (e·d)·Wb / ((d·d)·Wp) and foot = (A·(d·d)·Wp + (e·d)·d) / (Wa·(d·d)·Wp).
     fn foot_where(p: &Point, a: &Point, b: &Point, strict: bool) -> Option<Point> {
-        if let (Some(ph), Some(ah), Some(bh)) = (p.hsmall(), a.hsmall(), b.hsmall())
-            && let Some(r) = Point::foot_small(ph, ah, bh, strict)
-        {
-            return r;
-        }
-        let dx = b.hx() * a.hw() - a.hx() * b.hw();
-        let dy = b.hy() * a.hw() - a.hy() * b.hw();
-        let dd = &dx * &dx + &dy * &dy;
-        if dd.is_zero() {
+        let pts = [p, a, b];
+        let r = staged::evaluate(&Foot, staged::homogeneous_small(&pts), || {
+            staged::homogeneous_big(&pts)
+        });
+        // W = Wa·(d·d)·Wp is zero exactly when a == b.
+        if r.is_zero(2) || (strict && (r.signum(3) <= 0 || r.signum(4) >= 0)) {
             return None;
         }
-        let ex = p.hx() * a.hw() - a.hx() * p.hw();
-        let ey = p.hy() * a.hw() - a.hy() * p.hw();
-        let ed = &ex * &dx + &ey * &dy;
-        let ddw = &dd * p.hw();
-        if strict && (!ed.is_positive() || &ed * b.hw() >= ddw) {
-            return None;
-        }
-        let x = a.hx() * &ddw + &ed * &dx;
-        let y = a.hy() * &ddw + &ed * &dy;
-        Point::from_homogeneous(x, y, a.hw() * &ddw)
-    }
-
-    /// [`Point::foot_where`] in `i128` for entries below 2^31; `None` when an intermediate
-    /// overflows (then the big-integer path decides), else the same answer.
-    fn foot_small(
-        [px, py, pw]: [i64; 3],
-        [ax, ay, aw]: [i64; 3],
-        [bx, by, bw]: [i64; 3],
-        strict: bool,
-    ) -> Option<Option<Point>> {
-        // Differences of products of two entries fit i64; their squares and products i128.
-        let w = |v: i64| i128::from(v);
-        let dx = w(bx * aw - ax * bw);
-        let dy = w(by * aw - ay * bw);
-        let dd = (dx * dx).checked_add(dy * dy)?;
-        if dd == 0 {
-            return Some(None);
-        }
-        let ex = w(px * aw - ax * pw);
-        let ey = w(py * aw - ay * pw);
-        let ed = (ex * dx).checked_add(ey * dy)?;
-        let ddw = dd.checked_mul(w(pw))?;
-        if strict && (ed <= 0 || ed.checked_mul(w(bw))? >= ddw) {
-            return Some(None);
-        }
-        let x = w(ax).checked_mul(ddw)?.checked_add(ed.checked_mul(dx)?)?;
-        let y = w(ay).checked_mul(ddw)?.checked_add(ed.checked_mul(dy)?)?;
-        let hw = w(aw).checked_mul(ddw)?;
-        Some(Point::from_homogeneous_i128(x, y, hw))
+        r.point(0, 1, 2)
     }
 
     /// Squared Euclidean distance, exactly.
@@ -736,6 +695,28 @@ impl Formula<6, 3> for Midpoint {
             ax * bw.clone() + bx * aw.clone(),
             ay * bw.clone() + by * aw.clone(),
             T::from(2) * aw * bw,
+        ]
+    }
+}
+
+/// [`Point::foot_where`]'s formula: inputs `[Xp, Yp, Wp, Xa, Ya, Wa, Xb, Yb, Wb]`, outputs
+/// `[X, Y, W, e·d, (e·d)·Wb − (d·d)·Wp]` (the last two: `t > 0` and `t < 1`).
+struct Foot;
+impl Formula<9, 5> for Foot {
+    fn eval<T: Int>(&self, [px, py, pw, ax, ay, aw, bx, by, bw]: [T; 9]) -> [T; 5] {
+        let dx = bx * aw.clone() - ax.clone() * bw.clone();
+        let dy = by * aw.clone() - ay.clone() * bw.clone();
+        let dd = dx.clone() * dx.clone() + dy.clone() * dy.clone();
+        let ex = px * aw.clone() - ax.clone() * pw.clone();
+        let ey = py * aw.clone() - ay.clone() * pw.clone();
+        let ed = ex * dx.clone() + ey * dy.clone();
+        let ddw = dd * pw;
+        [
+            ax * ddw.clone() + ed.clone() * dx,
+            ay * ddw.clone() + ed.clone() * dy,
+            aw * ddw.clone(),
+            ed.clone(),
+            ed * bw - ddw,
         ]
     }
 }
@@ -955,6 +936,26 @@ mod tests {
             let big_t = &t * BigRational::from_integer(BigInt::from(1u64 << 40) * BigInt::from(1u64 << 40)) + BigRational::new(1.into(), 3.into());
             let want = Point::new(pa.x() + &big_t * (pb.x() - pa.x()), pa.y() + &big_t * (pb.y() - pa.y()));
             prop_assert_eq!(Point::lerp(&pa, &pb, &big_t), want);
+        }
+
+        #[test]
+        fn feet_match_the_rationals(v in proptest::collection::vec(part(), 12)) {
+            // Every stage (proved i64/i128, checked i128, big integers) against BigRational.
+            let d = |x: i64| if x == 0 { 1 } else { x };
+            let pt = |k: usize| Point::from_ratios(v[k], d(v[k + 1]), v[k + 2], d(v[k + 3])).expect("nonzero");
+            let (p, a, b) = (pt(0), pt(4), pt(8));
+            let want = Point::projection_parameter(&p, &a, &b).map(|t| {
+                let f = Point::new(a.x() + &t * (b.x() - a.x()), a.y() + &t * (b.y() - a.y()));
+                (f, t > BigRational::zero() && t < BigRational::one())
+            });
+            prop_assert_eq!(Point::foot(&p, &a, &b), want.clone().map(|w| w.0));
+            prop_assert_eq!(Point::foot_inside_segment(&p, &a, &b), want.and_then(|(f, inside)| inside.then_some(f)));
+            // A foot on a segment of nearby points (cancellation in the differences).
+            let near = Point::midpoint(&a, &p);
+            let want = Point::projection_parameter(&b, &a, &near).map(|t| {
+                Point::new(a.x() + &t * (near.x() - a.x()), a.y() + &t * (near.y() - a.y()))
+            });
+            prop_assert_eq!(Point::foot(&b, &a, &near), want);
         }
 
         #[test]

@@ -2,8 +2,8 @@
 //!
 //! A [`Formula`] is generic over the integer type. [`evaluate`] first runs it on [`Bound`]s,
 //! upper bounds of the magnitudes computed from the actual inputs, and then runs it in `i64`
-//! when every output is proved below 2^63, in `i128` when below 2^127, and in big integers
-//! otherwise. Inputs are bounded below by 1, so the bound of a sum or product is at least
+//! when every output is proved below 2^63, in `i128` when below 2^127, else in `i128` with
+//! every operation checked, and in big integers when one overflows. Inputs are bounded below by 1, so the bound of a sum or product is at least
 //! that of each operand: every intermediate that feeds an output is bounded by that output's
 //! bound, and no machine stage can overflow. (On wasm32 this matters twice: an `i128`
 //! product is a runtime call there, and so is a *checked* `i64` product, which needs the
@@ -88,6 +88,40 @@ impl Neg for Bound {
     }
 }
 
+/// An `i128` whose operations are checked; `None` once one overflowed.
+#[derive(Clone, Copy, Debug)]
+struct Checked(Option<i128>);
+
+impl From<i64> for Checked {
+    fn from(v: i64) -> Checked {
+        Checked(Some(v.into()))
+    }
+}
+impl Add for Checked {
+    type Output = Checked;
+    fn add(self, o: Checked) -> Checked {
+        Checked(self.0.zip(o.0).and_then(|(a, b)| a.checked_add(b)))
+    }
+}
+impl Sub for Checked {
+    type Output = Checked;
+    fn sub(self, o: Checked) -> Checked {
+        Checked(self.0.zip(o.0).and_then(|(a, b)| a.checked_sub(b)))
+    }
+}
+impl Mul for Checked {
+    type Output = Checked;
+    fn mul(self, o: Checked) -> Checked {
+        Checked(self.0.zip(o.0).and_then(|(a, b)| a.checked_mul(b)))
+    }
+}
+impl Neg for Checked {
+    type Output = Checked;
+    fn neg(self) -> Checked {
+        Checked(self.0.and_then(i128::checked_neg))
+    }
+}
+
 /// 2^63 and 2^127 as f64 (exact).
 const I64_LIMIT: f64 = 9_223_372_036_854_775_808.0;
 const I128_LIMIT: f64 = I64_LIMIT * I64_LIMIT * 2.0;
@@ -123,6 +157,12 @@ where
         }
         if bound < I128_LIMIT {
             return Staged::I128(f.eval(v.map(i128::from)));
+        }
+        // The bound ignores cancellation (differences of nearby points are small): checked
+        // `i128` still often holds the values.
+        let checked = f.eval(v.map(|x| Checked(Some(i128::from(x)))));
+        if checked.iter().all(|c| c.0.is_some()) {
+            return Staged::I128(checked.map(|c| c.0.expect("checked above")));
         }
         return Staged::Big(f.eval(v.map(BigInt::from)));
     }
@@ -241,5 +281,7 @@ mod tests {
         assert_eq!(stage([1 << 40, 1 << 40, 1, 1 << 40]), 0);
         // A zero input does not hide the size of what it multiplies.
         assert_eq!(stage([1 << 40, 1 << 40, 0, 0]), 0);
+        // Cancellation: the bound is above 2^127, the values are small (checked i128).
+        assert_eq!(stage([1 << 31, 1 << 31, (1 << 62) - 5, 4]), 128);
     }
 }
