@@ -261,8 +261,9 @@ mod tests {
                 Staged::Big(r) => r.clone(),
             };
             prop_assert_eq!(&values, &want);
-            for i in 0..2 {
-                prop_assert_eq!(got.is_zero(i), want[i].is_zero());
+            for (i, w) in want.iter().enumerate() {
+                prop_assert_eq!(got.is_zero(i), w.is_zero());
+                prop_assert_eq!(got.signum(i), i32::from(w.signum().is_positive()) - i32::from(w.is_negative()));
             }
             prop_assert_eq!(evaluate(&Poly, None, || v.map(BigInt::from)), Staged::Big(want));
         }
