@@ -49,6 +49,7 @@ mod meta;
 mod moves;
 mod ortho;
 mod polish;
+mod rect;
 pub mod portfolio;
 mod rng;
 mod screen;

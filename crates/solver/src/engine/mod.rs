@@ -23,6 +23,7 @@ use crate::cost::{cost_of, non_superseded_count, superseded};
 use crate::geom::MAX_CANDIDATE_BITS;
 use crate::moves::{Improver, MoveOutcome};
 use crate::ortho::is_axis_parallel;
+use crate::rect::rectangle_points;
 use crate::rng::Seeded;
 use crate::strategy::{CONSTRUCTION_CANDIDATES, Strategy};
 use crate::warm_start::solution_from_cdt;
@@ -133,6 +134,11 @@ pub struct Engine {
     /// On large inputs, the obtuse triangles at the last inserted point when its move fixed
     /// nothing (see `greedy_move`): the next step's first targets (see [`Engine::targets`]).
     follow: Vec<TriId>,
+    /// A large axis-parallel input whose first construction step is the rectangle
+    /// construction (see [`Engine::use_rectangles`]); taken by that step.
+    rect_input: Option<Instance>,
+    /// Construction steps are prune passes over the rectangle construction's points.
+    thin: bool,
 }
 
 impl Engine {
@@ -154,6 +160,7 @@ impl Engine {
             &instance.boundary,
             &instance.constraints,
         )?;
+        let warm = start.is_some();
         let cdt = start.unwrap_or_else(|| cdt_initial.clone());
         let cdt_initial_obtuse = cdt_initial.obtuse_count();
         let n = instance.points.len() as u64;
@@ -192,6 +199,12 @@ impl Engine {
             ns_cache: (0, 0),
             prune_all: true,
             follow: Vec::new(),
+            thin: false,
+            rect_input: (!warm
+                && n as usize > LARGE_INPUT
+                && instance.constraints.is_empty()
+                && is_axis_parallel(instance))
+            .then(|| instance.clone()),
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -416,6 +429,17 @@ impl Engine {
 
     fn construct_step(&mut self) {
         self.construct_steps += 1;
+        if let Some(instance) = self.rect_input.take()
+            && self.use_rectangles(&instance)
+        {
+            return;
+        }
+        if self.thin {
+            if self.prune() == 0 || self.cdt.obtuse_count() > 0 {
+                self.thin = false;
+            }
+            return;
+        }
         if self.cdt.obtuse_count() == 0 {
             self.phase = Phase::Improve;
             return;
@@ -495,6 +519,32 @@ impl Engine {
     /// The weights of the current construction attempt.
     fn strategy(&self) -> Strategy {
         Strategy::for_attempt(self.attempt, self.axis)
+    }
+
+    /// The initial CDT with the points of the rectangle construction ([`rectangle_points`]),
+    /// when the input allows it and the result has no obtuse triangle.
+    fn rectangle_state(&self, instance: &Instance) -> Option<Cdt> {
+        let pts = rectangle_points(instance)?;
+        let mut c = self.initial.clone();
+        for p in pts {
+            c.insert(p).ok()?;
+        }
+        (c.obtuse_count() == 0).then_some(c)
+    }
+
+    /// Replaces the state by the rectangle construction (see [`Engine::rectangle_state`]) and
+    /// thins it with prunes, one pass per step, until a pass removes nothing.
+    fn use_rectangles(&mut self, instance: &Instance) -> bool {
+        let Some(c) = self.rectangle_state(instance) else {
+            return false;
+        };
+        self.cdt = c;
+        self.prune_all = true;
+        self.changed.clear();
+        self.follow.clear();
+        self.record_best();
+        self.thin = true;
+        true
     }
 
     /// Starts a new construction attempt from the initial CDT with the next strategy.
