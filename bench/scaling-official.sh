@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # How solving time, Steiner count and memory grow with n, on instances from the official
 # CG:SHOP 2025 generators (bench/scaling_gen.py, fixed seeds 1..SEEDS). Each instance is
-# solved alone (`nonobtuse solve --time SECONDS --seed 1`, one thread) under /usr/bin/time.
+# solved alone (`nonobtuse solve --time SECONDS --clock cpu --seed 1`, one thread: the budget
+# is CPU seconds, so a loaded machine does not shorten it) under /usr/bin/time.
 # Prints per type and n: time to the first non-obtuse state (wall, and the solver's CPU time),
 # the steps it took and CPU milliseconds per step (both mean something on a loaded machine),
 # Steiner points per input point at the end of the budget, peak resident memory; then per type
@@ -71,10 +72,10 @@ for k in $KINDS; do
       log="$OUT/$k-$n-$s.log"
       if [ -n "$TIME_BIN" ]; then
         "$TIME_BIN" -f '%M' -o "$OUT/rss" "$NONOBTUSE" solve "$inst" -o "$OUT/$k-$n-$s.solution.json" \
-          --time "$T" --seed 1 > "$log" 2>&1 || true
+          --time "$T" --clock cpu --seed 1 > "$log" 2>&1 || true
         rss=$(tail -n 1 "$OUT/rss")
       else
-        "$NONOBTUSE" solve "$inst" -o "$OUT/$k-$n-$s.solution.json" --time "$T" --seed 1 > "$log" 2>&1 || true
+        "$NONOBTUSE" solve "$inst" -o "$OUT/$k-$n-$s.solution.json" --time "$T" --clock cpu --seed 1 > "$log" 2>&1 || true
         rss=-
       fi
       # The result line: `<uid> OK|OBTUSE ... steiner=K first_non_obtuse=Xs|- time=...`
@@ -91,7 +92,7 @@ for k in $KINDS; do
   done
 done
 echo
-echo "instances: $SOURCE generators, seeds 1..$SEEDS; solve --time $T --seed 1, one thread each"
+echo "instances: $SOURCE generators, seeds 1..$SEEDS; solve --time $T --clock cpu --seed 1, one thread each"
 echo "first = wall time to the first non-obtuse state (s; '-' = none within the budget, then"
 echo "obtuse = triangles left); cpu = the solver thread's CPU time to it (s); steps = steps to"
 echo "it; ms/step = cpu / steps; steiner/n at the end of the budget; rss = peak resident MB."

@@ -14,6 +14,11 @@ use nonobtuse_model::Instance;
 /// Coordinates up to this magnitude (the point-in-polygon test doubles them).
 const MAX_COORD: i64 = 1 << 60;
 
+/// Beyond this many points per input point the construction is declined: interior points
+/// (a point set in an axis-parallel rectangle) each add a full row and column, so the
+/// arrangement can be quadratic. The official orthogonal polygons need 3-6 per vertex.
+const MAX_POINTS_PER_INPUT: usize = 16;
+
 /// A horizontal segment `y, x0 <= x1` or a vertical one `x, y0 <= y1`.
 type Seg = (i64, i64, i64);
 
@@ -103,6 +108,7 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
     }
     // Every crossing of a chord with a horizontal segment is a vertex of the arrangement.
     segs.sort_unstable();
+    let cap = MAX_POINTS_PER_INPUT * pts.len() + 64;
     let mut out: BTreeSet<(i64, i64)> = ends;
     for &(x, y0, y1) in &chords {
         let from = segs.partition_point(|s| s.0 < y0);
@@ -110,6 +116,9 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
             if x0 <= x && x <= x1 {
                 out.insert((x, y));
             }
+        }
+        if out.len() > cap {
+            return None;
         }
     }
     let input: BTreeSet<(i64, i64)> = pts.iter().copied().collect();
@@ -119,4 +128,115 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
             .map(|(x, y)| Point::from_i64(x, y))
             .collect(),
     )
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use nonobtuse_cdt::Cdt;
+
+    /// A random orthogonal polygon with about `4 * columns` vertices: columns of random
+    /// widths reaching random heights above and depths below the x-axis (neighbouring
+    /// columns differ, so every vertex is a corner and half the corners are reflex).
+    pub(crate) fn histogram(columns: usize, seed: u64) -> Instance {
+        let mut s = seed.wrapping_mul(6_364_136_223_846_793_005) | 1;
+        let mut next = |m: i64| -> i64 {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            1 + ((s >> 33) % m as u64) as i64
+        };
+        let mut xs = vec![0i64];
+        let (mut top, mut bottom): (Vec<i64>, Vec<i64>) = (Vec::new(), Vec::new());
+        for c in 0..columns {
+            xs.push(xs[c] + next(40));
+            let pick = |prev: Option<&i64>, next: &mut dyn FnMut(i64) -> i64| loop {
+                let h = next(50);
+                if prev != Some(&h) {
+                    break h;
+                }
+            };
+            let t = pick(top.last(), &mut next);
+            let b = pick(bottom.last(), &mut next);
+            top.push(t);
+            bottom.push(b);
+        }
+        let mut pts: Vec<(i64, i64)> = Vec::new();
+        for c in 0..columns {
+            pts.push((xs[c], -bottom[c]));
+            pts.push((xs[c + 1], -bottom[c]));
+        }
+        for c in (0..columns).rev() {
+            pts.push((xs[c + 1], top[c]));
+            pts.push((xs[c], top[c]));
+        }
+        Instance {
+            uid: "histogram".into(),
+            points: pts.iter().map(|&(x, y)| Point::from_i64(x, y)).collect(),
+            boundary: (0..pts.len()).collect(),
+            constraints: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    fn cdt_with(instance: &Instance, extra: &[Point]) -> Cdt {
+        let mut c = Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        )
+        .unwrap();
+        for p in extra {
+            c.insert(p.clone()).unwrap();
+        }
+        c
+    }
+
+    #[test]
+    fn histograms_get_integer_points_and_only_right_triangles() {
+        for seed in 0..12 {
+            let inst = histogram(15, seed);
+            assert!(cdt_with(&inst, &[]).obtuse_count() > 0, "seed {seed}");
+            let pts = rectangle_points(&inst).unwrap();
+            assert!(pts.iter().all(Point::is_integral));
+            let c = cdt_with(&inst, &pts);
+            assert_eq!(c.steiner_count(), pts.len(), "seed {seed}");
+            assert_eq!(c.obtuse_count(), 0, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn interior_points_get_chords_through_them() {
+        // A 10 x 4 rectangle with two interior points: neither is on a cut from the boundary.
+        let mut inst = histogram(1, 0);
+        let p = [(0, 0), (10, 0), (10, 4), (0, 4), (3, 1), (7, 3)];
+        inst.points = p.iter().map(|&(x, y)| Point::from_i64(x, y)).collect();
+        inst.boundary = vec![0, 1, 2, 3];
+        let pts = rectangle_points(&inst).unwrap();
+        assert!(pts.contains(&Point::from_i64(3, 3)) && pts.contains(&Point::from_i64(7, 1)));
+        assert!(pts.contains(&Point::from_i64(0, 1)) && pts.contains(&Point::from_i64(10, 3)));
+        assert_eq!(cdt_with(&inst, &pts).obtuse_count(), 0);
+    }
+
+    #[test]
+    fn quadratic_arrangements_are_declined() {
+        // A diagonal row of interior points in a square: a full grid of rows and columns.
+        let mut inst = histogram(1, 0);
+        let k = 40i64;
+        let mut p = vec![(0, 0), (k + 1, 0), (k + 1, k + 1), (0, k + 1)];
+        p.extend((1..=k).map(|i| (i, i)));
+        inst.points = p.iter().map(|&(x, y)| Point::from_i64(x, y)).collect();
+        inst.boundary = vec![0, 1, 2, 3];
+        assert!(rectangle_points(&inst).is_none());
+    }
+
+    #[test]
+    fn other_inputs_are_declined() {
+        let mut inst = histogram(4, 1);
+        inst.constraints.push([0, 2]);
+        assert!(rectangle_points(&inst).is_none());
+        let mut inst = histogram(4, 1);
+        inst.points[0] = Point::from_ratios(1, 2, 0, 1).unwrap();
+        assert!(rectangle_points(&inst).is_none());
+    }
 }

@@ -264,3 +264,30 @@ fn large_inputs_target_the_obtuse_triangles_at_the_last_point_first() {
     }
     assert!(followed > 0);
 }
+
+#[test]
+fn large_orthogonal_polygons_start_from_the_rectangle_construction() {
+    let inst = crate::rect::tests::histogram(140, 3);
+    assert!(inst.points.len() > LARGE_INPUT);
+    let mut e = Engine::new(&inst, 1).unwrap();
+    assert!(e.cdt.obtuse_count() > 0);
+    e.step();
+    let first = e.steiner();
+    assert_eq!(e.obtuse(), 0);
+    assert!(e.best_feasible_steiner().is_some());
+    // Prune passes thin it without losing non-obtuseness, then Phase B takes over.
+    while e.thin {
+        e.step();
+        assert_eq!(e.obtuse(), 0);
+    }
+    assert!(e.steiner() < first);
+    e.step();
+    e.step();
+    assert_eq!(e.phase(), Phase::Improve);
+    // A small input keeps the greedy construction.
+    let small = crate::rect::tests::histogram(20, 3);
+    let mut e = Engine::new(&small, 1).unwrap();
+    e.step();
+    assert!(e.rect_input.is_none() && !e.thin);
+    assert!(e.steiner() < 10, "{}", e.steiner());
+}
