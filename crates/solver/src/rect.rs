@@ -6,7 +6,7 @@
 //! circle, so the CDT splits each cell by a diagonal into two right triangles. All points
 //! are intersections of input coordinates: integers, never long rationals.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 
 use nonobtuse_exact::Point;
 use nonobtuse_model::Instance;
@@ -21,6 +21,25 @@ const MAX_POINTS_PER_INPUT: usize = 16;
 
 /// A horizontal segment `y, x0 <= x1` or a vertical one `x, y0 <= y1`.
 type Seg = (i64, i64, i64);
+
+/// The direction `(dx, dy)` (components in -1..=1, not both 0) in eighths of a turn.
+fn octant(dx: i64, dy: i64) -> u8 {
+    match (dx, dy) {
+        (1, 0) => 0,
+        (1, 1) => 1,
+        (0, 1) => 2,
+        (-1, 1) => 3,
+        (-1, 0) => 4,
+        (-1, -1) => 5,
+        (0, -1) => 6,
+        _ => 7,
+    }
+}
+
+/// The bit of the open quadrant `(sx, sy)` in a quadrant mask.
+fn quadrant(sx: i64, sy: i64) -> u8 {
+    u8::from(sx > 0) | (u8::from(sy > 0) << 1)
+}
 
 /// The Steiner points of the rectangle construction (sorted, none an input point), or
 /// `None` when the instance is not an orthogonal polygon with integer coordinates and no
@@ -63,19 +82,63 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
             % 2
             == 1
     };
-    let inside_h = |x2: i64, y2: i64| -> bool {
-        hor.iter()
-            .filter(|&&(hy, x0, x1)| 2 * hy > y2 && 2 * x0 < x2 && x2 < 2 * x1)
-            .count()
-            % 2
-            == 1
+    // Which of the four open quadrants around a point belong to the region (bit
+    // `quadrant(sx, sy)`): from the two edges at a boundary vertex, by the even-odd test at
+    // an input point off the boundary (local at vertices: a test per vertex was quadratic).
+    let ccw = (0..m)
+        .map(|k| {
+            let a = pts[instance.boundary[k]];
+            let b = pts[instance.boundary[(k + 1) % m]];
+            a.0 as i128 * b.1 as i128 - b.0 as i128 * a.1 as i128
+        })
+        .sum::<i128>()
+        > 0;
+    let mut masks: HashMap<(i64, i64), u8> = HashMap::with_capacity(m);
+    for k in 0..m {
+        let v = pts[instance.boundary[k]];
+        let mut u = pts[instance.boundary[(k + m - 1) % m]];
+        let mut w = pts[instance.boundary[(k + 1) % m]];
+        if !ccw {
+            std::mem::swap(&mut u, &mut w);
+        }
+        let out = octant((w.0 - v.0).signum(), (w.1 - v.1).signum());
+        let back = octant((u.0 - v.0).signum(), (u.1 - v.1).signum());
+        let sweep = (back + 8 - out) % 8;
+        if sweep == 0 || masks.contains_key(&v) {
+            return None;
+        }
+        let mut mask = 0u8;
+        for (sx, sy) in [(1, 1), (-1, 1), (-1, -1), (1, -1)] {
+            let rel = (octant(sx, sy) + 8 - out) % 8;
+            if rel < sweep {
+                mask |= 1 << quadrant(sx, sy);
+            }
+        }
+        masks.insert(v, mask);
+    }
+    let off_boundary = |p: (i64, i64)| -> u8 {
+        let mut mask = 0u8;
+        for (sx, sy) in [(1, 1), (-1, 1), (-1, -1), (1, -1)] {
+            if inside(2 * p.0 + sx, 2 * p.1 + sy) {
+                mask |= 1 << quadrant(sx, sy);
+            }
+        }
+        mask
+    };
+    let has = |mask: u8, a: (i64, i64), b: (i64, i64)| -> bool {
+        mask & (1 << quadrant(a.0, a.1)) != 0 && mask & (1 << quadrant(b.0, b.1)) != 0
     };
     // Horizontal cuts: from a point, along a direction where the region lies on both sides,
     // to the nearest vertical edge.
     let mut segs: Vec<Seg> = hor.clone();
+    let mut mask_of: HashMap<(i64, i64), u8> = masks.clone();
     for &(x, y) in &pts {
+        let mask = match masks.get(&(x, y)) {
+            Some(&mask) => mask,
+            None => *mask_of.entry((x, y)).or_insert_with(|| off_boundary((x, y))),
+        };
         for dx in [-1i64, 1] {
-            if !(inside(2 * x + dx, 2 * y + 1) && inside(2 * x + dx, 2 * y - 1)) {
+            if !has(mask, (dx, 1), (dx, -1)) {
                 continue;
             }
             let hit = ver
@@ -94,8 +157,13 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
     }
     let mut chords: BTreeSet<Seg> = BTreeSet::new();
     for &(x, y) in &ends {
+        // An end that is neither a vertex nor an input point is a cut's end inside a
+        // vertical edge: the region lies on one side of it only, so no chord.
+        let Some(&mask) = mask_of.get(&(x, y)) else {
+            continue;
+        };
         for dy in [-1i64, 1] {
-            if !(inside_h(2 * x + 1, 2 * y + dy) && inside_h(2 * x - 1, 2 * y + dy)) {
+            if !has(mask, (1, dy), (-1, dy)) {
                 continue;
             }
             let hit = hor
@@ -202,6 +270,10 @@ pub(crate) mod tests {
             let c = cdt_with(&inst, &pts);
             assert_eq!(c.steiner_count(), pts.len(), "seed {seed}");
             assert_eq!(c.obtuse_count(), 0, "seed {seed}");
+            // The same polygon listed clockwise gets the same points.
+            let mut cw = inst.clone();
+            cw.boundary.reverse();
+            assert_eq!(rectangle_points(&cw).unwrap(), pts, "seed {seed}");
         }
     }
 
