@@ -135,7 +135,9 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
     for &(x, y) in &pts {
         let mask = match masks.get(&(x, y)) {
             Some(&mask) => mask,
-            None => *mask_of.entry((x, y)).or_insert_with(|| off_boundary((x, y))),
+            None => *mask_of
+                .entry((x, y))
+                .or_insert_with(|| off_boundary((x, y))),
         };
         for dx in [-1i64, 1] {
             if !has(mask, (dx, 1), (dx, -1)) {
