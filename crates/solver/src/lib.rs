@@ -50,6 +50,7 @@ mod moves;
 mod ortho;
 mod polish;
 pub mod portfolio;
+mod rect;
 mod rng;
 mod screen;
 mod snap;
