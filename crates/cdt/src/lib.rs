@@ -392,36 +392,54 @@ impl Cdt {
 
     /// Edges of region triangles, each once as `[min, max]`, sorted.
     pub fn region_edges(&self) -> Vec<[VertexId; 2]> {
-        let mut out = Vec::new();
-        for t in &self.tris {
-            if t.alive() && t.region() {
-                for i in 0..3 {
-                    let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
-                    out.push([a.min(b), a.max(b)]);
-                }
-            }
-        }
-        out.sort_unstable();
-        out.dedup();
-        out
+        self.sorted_region_edges(|_, _| true)
     }
 
     /// Constrained edges (boundary and constraint sub-segments) of region triangles, each once
     /// as `[min, max]`, sorted.
     pub fn constrained_edges(&self) -> Vec<[VertexId; 2]> {
-        let mut out = Vec::new();
-        for t in &self.tris {
-            if t.alive() && t.region() {
+        self.sorted_region_edges(|t, i| t.cons(i))
+    }
+
+    /// The edges `keep` selects of region triangles, each once as `[min, max]`, in
+    /// lexicographic order. Bucketed by the smaller vertex (buckets hold a vertex's few
+    /// neighbours), so it takes time linear in the triangulation: the solver writes the whole
+    /// solution on every improvement, and a comparison sort of all edges dominated that on
+    /// states of tens of thousands of points.
+    fn sorted_region_edges(&self, keep: impl Fn(&Tri, usize) -> bool) -> Vec<[VertexId; 2]> {
+        let mut start = vec![0u32; self.points.len() + 1];
+        let each = |f: &mut dyn FnMut(VertexId, VertexId)| {
+            for t in self.tris.iter().filter(|t| t.alive() && t.region()) {
                 for i in 0..3 {
-                    if t.cons(i) {
+                    if keep(t, i) {
                         let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
-                        out.push([a.min(b), a.max(b)]);
+                        f(a.min(b), a.max(b));
                     }
                 }
             }
+        };
+        each(&mut |a, _| start[a as usize + 1] += 1);
+        for v in 1..start.len() {
+            start[v] += start[v - 1];
         }
-        out.sort_unstable();
-        out.dedup();
+        let mut fill = start.clone();
+        let mut high = vec![0 as VertexId; *start.last().unwrap_or(&0) as usize];
+        each(&mut |a, b| {
+            high[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+        });
+        let mut out = Vec::with_capacity(high.len() / 2 + 1);
+        for a in 0..self.points.len() {
+            let bucket = &mut high[start[a] as usize..start[a + 1] as usize];
+            bucket.sort_unstable();
+            let mut last = None;
+            for &b in bucket.iter() {
+                if last != Some(b) {
+                    out.push([a as VertexId, b]);
+                    last = Some(b);
+                }
+            }
+        }
         out
     }
 

@@ -315,6 +315,21 @@ fn state_changed(before: &Stars, c: &Cdt) -> bool {
     *before != stars(c)
 }
 
+/// The region's edges (or its constrained ones) by the plain method: every triangle's, by a
+/// comparison sort and dedup: the oracle for the bucketed `region_edges`/`constrained_edges`.
+fn edges_by_sort(c: &Cdt, constrained: bool) -> Vec<[VertexId; 2]> {
+    let mut out = Vec::new();
+    for t in c.tris.iter().filter(|t| t.alive() && t.region()) {
+        for i in (0..3).filter(|&i| !constrained || t.cons(i)) {
+            let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
+            out.push([a.min(b), a.max(b)]);
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
 fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
     let mut rng = Pcg64::seed_from_u64(seed);
     cdt.check_invariants().unwrap();
@@ -392,6 +407,16 @@ fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
         assert_changed_cover(&stars_before, &cdt, changed, &format!("step {step}"));
         cdt.check_invariants()
             .unwrap_or_else(|e| panic!("seed {seed} step {step}: {e}"));
+        assert_eq!(
+            cdt.region_edges(),
+            edges_by_sort(&cdt, false),
+            "step {step}"
+        );
+        assert_eq!(
+            cdt.constrained_edges(),
+            edges_by_sort(&cdt, true),
+            "step {step}"
+        );
     }
     assert!(
         inserted > steps / 10,
