@@ -366,13 +366,11 @@ impl Cdt {
         })
     }
 
-    /// Region triangles with an obtuse corner, ascending, without allocating.
+    /// Region triangles with an obtuse corner, ascending: [`Cdt::obtuse_triangles`] as an
+    /// iterator. (It once scanned every triangle; sorting the maintained set costs time for
+    /// the few obtuse triangles of a repair, not for a state of tens of thousands.)
     pub fn obtuse_iter(&self) -> impl Iterator<Item = TriId> + '_ {
-        self.tris
-            .iter()
-            .enumerate()
-            .filter(|(_, t)| t.counts())
-            .map(|(t, _)| t as TriId)
+        self.obtuse_triangles().into_iter()
     }
 
     /// An order-independent hash of the set of live Steiner points (XOR of [`point_hash`]),
