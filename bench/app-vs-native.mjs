@@ -28,7 +28,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import { join, resolve } from 'node:path';
 import { preview } from 'vite';
-import { ROOT, f0, f1, f2, freePort, launch, loadInstance, median, readSet, run, table } from './common.mjs';
+import { COMMON_OPTIONS, ROOT, defaultCli, f0, f1, f2, freePort, launch, loadInstance, median, parseOptions, readSet, run, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`bench:app: ${msg}`);
@@ -37,33 +37,16 @@ function usage(msg) {
 }
 
 function parseArgs(argv) {
-  const o = { set: undefined, dir: join(ROOT, '../shared/instances/challenge'), time: 20, seed: 1, workers: 1, reps: 1, cli: undefined, build: true, dist: join(ROOT, 'dist'), files: [] };
-  const num = (name, v, min, int) => {
-    const x = Number(v);
-    if (v === undefined || !Number.isFinite(x) || x < min || (int && !Number.isInteger(x))) usage(`${name} needs ${int ? 'an integer' : 'a number'} >= ${min}, got ${v ?? 'nothing'}`);
-    return x;
-  };
-  for (let i = 0; i < argv.length; i++) {
-    const a = argv[i];
-    const next = () => argv[++i];
-    switch (a) {
-      case '--set': o.set = next() ?? usage('--set needs a file'); break;
-      case '--dir': o.dir = next() ?? usage('--dir needs a folder'); break;
-      case '--time': o.time = num('--time', next(), 0.1, false); break;
-      case '--seed': o.seed = num('--seed', next(), 0, true); break;
-      case '--workers': o.workers = num('--workers', next(), 1, true); break;
-      case '--reps': o.reps = num('--reps', next(), 1, true); break;
-      case '--cli': o.cli = next() ?? usage('--cli needs a path'); break;
-      case '--no-build': o.build = false; break;
-      case '--dist': o.dist = resolve(next() ?? usage('--dist needs a folder')); break;
-      case '-h': case '--help': usage();
-      default:
-        if (a.startsWith('-')) usage(`unknown option ${a}`);
-        o.files.push(a);
-    }
-  }
+  const defaults = { set: undefined, dir: join(ROOT, '../shared/instances/challenge'), time: 20, seed: 1, workers: 1, reps: 1, cli: undefined, build: true, dist: join(ROOT, 'dist') };
+  const o = parseOptions(argv, defaults, {
+    ...COMMON_OPTIONS,
+    '--time': ['time', 'num', 0.1],
+    '--seed': ['seed', 'int'],
+    '--workers': ['workers', 'int', 1],
+    '--reps': ['reps', 'int', 1],
+  }, usage);
   if (o.set === undefined && o.files.length === 0) o.set = join(ROOT, 'bench/quick-set.txt');
-  o.cli ??= process.env.NONOBTUSE_CLI ?? resolve(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
+  o.cli ??= defaultCli();
   return o;
 }
 

@@ -1,5 +1,6 @@
-// Helpers shared by the benchmark commands (bench/wasm-vs-native.mjs, bench/app-vs-native.mjs):
-// instance sets, build commands, the preview server's port, Chromium, medians and tables.
+// Helpers shared by the benchmark commands (bench/wasm-vs-native.mjs, bench/app-vs-native.mjs,
+// bench/steps-cpu.mjs): options, instance sets, build commands, the preview server's port,
+// Chromium, medians and tables.
 
 import { spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
@@ -9,6 +10,60 @@ import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 
 export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+
+/** The native CLI the benchmarks compare against: $NONOBTUSE_CLI, else the release build. */
+export function defaultCli() {
+  return process.env.NONOBTUSE_CLI ?? resolve(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
+}
+
+/** Options every page-against-CLI benchmark takes (see `parseOptions`). */
+export const COMMON_OPTIONS = {
+  '--set': ['set', 'path'],
+  '--dir': ['dir', 'path'],
+  '--cli': ['cli', 'path'],
+  '--dist': ['dist', 'path'],
+  '--no-build': ['build', false],
+};
+
+/**
+ * Command-line options by table. `spec` maps an option to `[key, kind, min]`: kind 'text' (the
+ * next argument), 'path' (the next argument, resolved against the working directory), 'int' or
+ * 'num' (a number >= min, default 0), 'ints' (comma-separated integers >= min), or any other
+ * value, which the bare flag stores (`false` for `--no-build`). Other arguments starting with
+ * '-' are errors, the rest go to `files`; `usage(msg)` reports an error and exits.
+ */
+export function parseOptions(argv, defaults, spec, usage) {
+  const o = { ...defaults, files: [] };
+  const number = (name, v, int, min) => {
+    const x = Number(v);
+    if (v === '' || !Number.isFinite(x) || x < min || (int && !Number.isInteger(x))) {
+      usage(`${name} needs ${int ? 'an integer' : 'a number'} >= ${min}, got ${JSON.stringify(v)}`);
+    }
+    return x;
+  };
+  for (let i = 0; i < argv.length; i++) {
+    const a = argv[i];
+    if (a === '-h' || a === '--help') usage();
+    const s = spec[a];
+    if (s === undefined) {
+      if (a.startsWith('-')) usage(`unknown option ${a}`);
+      o.files.push(a);
+      continue;
+    }
+    const [key, kind, min = 0] = s;
+    if (!['text', 'path', 'int', 'num', 'ints'].includes(kind)) {
+      o[key] = kind;
+      continue;
+    }
+    const v = argv[++i];
+    if (v === undefined) usage(`${a} needs a value`);
+    if (kind === 'text') o[key] = v;
+    else if (kind === 'path') o[key] = resolve(v);
+    else if (kind === 'ints') o[key] = v.split(',').map((x) => number(a, x.trim(), true, min));
+    else o[key] = number(a, v, kind === 'int', min);
+  }
+  return o;
+}
 
 export function readSet(file, dir) {
   let text;

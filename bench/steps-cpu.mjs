@@ -19,7 +19,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import { join, resolve } from 'node:path';
-import { ROOT, f2, loadInstance, median, table } from './common.mjs';
+import { ROOT, defaultCli, f2, loadInstance, median, parseOptions, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`steps-cpu: ${msg}`);
@@ -27,25 +27,13 @@ function usage(msg) {
   process.exit(2);
 }
 
-const o = { steps: 4000, seed: 1, reps: 3, wasm: join(ROOT, 'web/src/wasm'), cli: undefined, files: [] };
-const argv = process.argv.slice(2);
-const int = (name, v) => {
-  const x = Number(v);
-  if (v === undefined || !Number.isInteger(x) || x < 1) usage(`${name} needs an integer >= 1, got ${v ?? 'nothing'}`);
-  return x;
-};
-for (let i = 0; i < argv.length; i++) {
-  const a = argv[i];
-  if (a === '--steps') o.steps = int(a, argv[++i]);
-  else if (a === '--seed') o.seed = int(a, argv[++i]);
-  else if (a === '--reps') o.reps = int(a, argv[++i]);
-  else if (a === '--wasm') o.wasm = resolve(argv[++i] ?? usage('--wasm needs a folder'));
-  else if (a === '--cli') o.cli = resolve(argv[++i] ?? usage('--cli needs a path'));
-  else if (a === '-h' || a === '--help') usage();
-  else if (a.startsWith('-')) usage(`unknown option ${a}`);
-  else o.files.push(a);
-}
-o.cli ??= process.env.NONOBTUSE_CLI ?? resolve(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
+const o = parseOptions(process.argv.slice(2), { steps: 4000, seed: 1, reps: 3, wasm: join(ROOT, 'web/src/wasm'), cli: defaultCli() }, {
+  '--steps': ['steps', 'int', 1],
+  '--seed': ['seed', 'int', 1],
+  '--reps': ['reps', 'int', 1],
+  '--wasm': ['wasm', 'path'],
+  '--cli': ['cli', 'path'],
+}, usage);
 if (o.files.length === 0) o.files = ['point-set_150_982c9ab3', 'ortho_80_06ee55d4', 'simple-polygon-exterior-20_100_512f0fc4'];
 const dir = join(ROOT, '../shared/instances/challenge');
 let instances;

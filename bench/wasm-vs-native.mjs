@@ -41,7 +41,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import { join, resolve } from 'node:path';
 import { preview } from 'vite';
-import { ROOT, f0, f1, f2, freePort, geomean, launch, loadInstance, median, readSet, run, table } from './common.mjs';
+import { COMMON_OPTIONS, ROOT, defaultCli, f0, f1, f2, freePort, geomean, launch, loadInstance, median, parseOptions, readSet, run, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`bench:wasm: ${msg}`);
@@ -51,49 +51,26 @@ function usage(msg) {
 }
 
 function parseArgs(argv) {
-  const o = {
+  const defaults = {
     set: undefined, dir: join(ROOT, '../shared/instances/challenge'), reps: 3, time: 3, seed: 0, slice: 250,
     cli: undefined, build: true, compare: true, responsive: true, resp: undefined, respTime: 5, speeds: [3, 4], trace: true,
-    dist: join(ROOT, 'dist'), files: [],
+    dist: join(ROOT, 'dist'),
   };
-  const num = (name, v, { int = false, min = 0 } = {}) => {
-    const x = Number(v);
-    if (v === undefined || !Number.isFinite(x) || x < min || (int && !Number.isInteger(x))) {
-      usage(`${name} needs ${int ? 'an integer' : 'a number'} >= ${min}, got ${v === undefined ? 'nothing' : JSON.stringify(v)}`);
-    }
-    return x;
-  };
-  for (let i = 0; i < argv.length; i++) {
-    const a = argv[i];
-    const next = () => argv[++i];
-    switch (a) {
-      case '--set': o.set = next() ?? usage('--set needs a file'); break;
-      case '--dir': o.dir = next() ?? usage('--dir needs a folder'); break;
-      case '--reps': o.reps = num('--reps', next(), { int: true, min: 1 }); break;
-      case '--time': o.time = num('--time', next(), { min: 0.01 }); break;
-      case '--seed': o.seed = num('--seed', next(), { int: true }); break;
-      case '--slice': o.slice = num('--slice', next(), { min: 1 }); break;
-      case '--cli': o.cli = next() ?? usage('--cli needs a path'); break;
-      case '--no-build': o.build = false; break;
-      case '--no-compare': o.compare = false; break;
-      case '--no-responsive': o.responsive = false; break;
-      case '--no-trace': o.trace = false; break;
-      case '--dist': o.dist = resolve(next() ?? usage('--dist needs a folder')); break;
-      case '--resp': o.resp = next() ?? usage('--resp needs a file or uid'); break;
-      case '--resp-time': o.respTime = num('--resp-time', next(), { min: 0.1 }); break;
-      case '--speeds': {
-        const v = next() ?? usage('--speeds needs a list');
-        o.speeds = v.split(',').map((s) => num('--speeds', s.trim(), { int: true }));
-        break;
-      }
-      case '-h': case '--help': usage();
-      default:
-        if (a.startsWith('-')) usage(`unknown option ${a}`);
-        o.files.push(a);
-    }
-  }
+  const o = parseOptions(argv, defaults, {
+    ...COMMON_OPTIONS,
+    '--reps': ['reps', 'int', 1],
+    '--time': ['time', 'num', 0.01],
+    '--seed': ['seed', 'int'],
+    '--slice': ['slice', 'num', 1],
+    '--no-compare': ['compare', false],
+    '--no-responsive': ['responsive', false],
+    '--no-trace': ['trace', false],
+    '--resp': ['resp', 'text'],
+    '--resp-time': ['respTime', 'num', 0.1],
+    '--speeds': ['speeds', 'ints'],
+  }, usage);
   if (o.set === undefined && o.files.length === 0) o.set = join(ROOT, 'bench/quick-set.txt');
-  o.cli ??= process.env.NONOBTUSE_CLI ?? resolve(ROOT, process.env.CARGO_TARGET_DIR ?? 'target', 'release/nonobtuse');
+  o.cli ??= defaultCli();
   return o;
 }
 
