@@ -276,22 +276,92 @@ fn sweep(
 
 /// A simple polygon prepared for many exact point-location queries.
 ///
-/// Same answers as [`nonobtuse_exact::point_in_polygon`], but edges whose box cannot reach the
-/// query point's height are skipped with a float comparison first.
+/// Same answers as [`nonobtuse_exact::point_in_polygon`] (winding number, exact), in time that
+/// grows with the edges near the query's height rather than with the polygon: the edges are
+/// listed per horizontal band of their float boxes, and float boxes that contain the exact
+/// vertices and query settle most comparisons (an edge wholly left of the query cannot change
+/// the winding number; one wholly right of it that spans the query's height changes it by its
+/// direction). Only edges whose box contains the query's x need an exact orientation test.
+/// The verifier locates every Steiner point: with 10,000 boundary vertices and 30,000 points a
+/// scan of every edge per query took seconds.
 #[derive(Debug, Clone)]
 pub struct PolygonLocator {
     pts: Vec<Point>,
+    /// Each vertex's box (contains it exactly).
+    vboxes: Vec<Aabb>,
+    /// Each edge's box.
     boxes: Vec<Aabb>,
+    /// Non-degenerate edges by band: band `k` covers `[y0 + k·h, y0 + (k + 1)·h]`, and an edge
+    /// is listed in every band its box meets. One band (all edges) when the boxes are unbounded.
+    bands: Vec<Vec<u32>>,
+    y0: f64,
+    h: f64,
 }
+
+/// Edge entries per polygon vertex the bands may hold (bands are merged until they fit).
+const MAX_BAND_ENTRIES: usize = 48;
 
 impl PolygonLocator {
     /// Prepares the polygon with vertices `pts` (either orientation).
     pub fn new(pts: Vec<Point>) -> PolygonLocator {
         let n = pts.len();
-        let boxes = (0..n)
+        let vboxes: Vec<Aabb> = pts.iter().map(Aabb::of_point).collect();
+        let boxes: Vec<Aabb> = (0..n)
             .map(|i| Aabb::of_segment(&pts[i], &pts[(i + 1) % n]))
             .collect();
-        PolygonLocator { pts, boxes }
+        let edges: Vec<u32> = (0..n)
+            .filter(|&i| pts[i] != pts[(i + 1) % n])
+            .map(|i| i as u32)
+            .collect();
+        let y0 = boxes.iter().map(|b| b.min_y).fold(f64::INFINITY, f64::min);
+        let y1 = boxes
+            .iter()
+            .map(|b| b.max_y)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let mut bands_n = ((n as f64).sqrt() * 4.0).ceil() as usize;
+        if !(y0.is_finite() && y1.is_finite() && y1 > y0) || n < 32 {
+            bands_n = 1;
+        }
+        loop {
+            let h = if bands_n > 1 {
+                (y1 - y0) / bands_n as f64
+            } else {
+                f64::INFINITY
+            };
+            let band = |y: f64| (((y - y0) / h).floor().max(0.0) as usize).min(bands_n - 1);
+            let entries: usize = if bands_n == 1 {
+                edges.len()
+            } else {
+                edges
+                    .iter()
+                    .map(|&e| band(boxes[e as usize].max_y) - band(boxes[e as usize].min_y) + 1)
+                    .sum()
+            };
+            if bands_n > 1 && entries > MAX_BAND_ENTRIES * n.max(1) {
+                bands_n /= 2;
+                continue;
+            }
+            let mut bands = vec![Vec::new(); bands_n];
+            for &e in &edges {
+                let b = &boxes[e as usize];
+                let (lo, hi) = if bands_n == 1 {
+                    (0, 0)
+                } else {
+                    (band(b.min_y), band(b.max_y))
+                };
+                for list in &mut bands[lo..=hi] {
+                    list.push(e);
+                }
+            }
+            return PolygonLocator {
+                pts,
+                vboxes,
+                boxes,
+                bands,
+                y0,
+                h,
+            };
+        }
     }
 
     /// The polygon's vertices.
@@ -303,33 +373,77 @@ impl PolygonLocator {
     pub fn locate(&self, p: &Point) -> PolygonPosition {
         let pb = Aabb::of_point(p);
         let n = self.pts.len();
+        let nb = self.bands.len();
+        let band = |y: f64| {
+            if nb == 1 || y.is_nan() {
+                0
+            } else {
+                (((y - self.y0) / self.h).floor().max(0.0) as usize).min(nb - 1)
+            }
+        };
+        let (lo, hi) = (band(pb.min_y), band(pb.max_y));
         let mut winding = 0i64;
-        for i in 0..n {
+        let mut visit = |i: usize| -> Option<PolygonPosition> {
             let e = &self.boxes[i];
             // Edges entirely above or below p neither contain p nor change the winding.
             if e.max_y < pb.min_y || e.min_y > pb.max_y {
-                continue;
+                return None;
             }
-            let u = &self.pts[i];
-            let v = &self.pts[(i + 1) % n];
-            if u == v {
-                continue;
-            }
+            let (iu, iv) = (i, (i + 1) % n);
+            let (u, v) = (&self.pts[iu], &self.pts[iv]);
             if e.overlaps(&pb) && on_segment(p, u, v) != SegmentPosition::Off {
-                return PolygonPosition::Boundary;
+                return Some(PolygonPosition::Boundary);
             }
-            if u.y() <= p.y() {
-                if v.y() > p.y() && orient(u, v, p) == Orientation::CounterClockwise {
+            // Wholly left of p: p is right of an upward edge and left of a downward one, so
+            // neither counts.
+            if e.max_x < pb.min_x {
+                return None;
+            }
+            let right = e.min_x > pb.max_x;
+            if self.y_le(iu, p, &pb) {
+                if !self.y_le(iv, p, &pb)
+                    && (right || orient(u, v, p) == Orientation::CounterClockwise)
+                {
                     winding += 1;
                 }
-            } else if v.y() <= p.y() && orient(u, v, p) == Orientation::Clockwise {
+            } else if self.y_le(iv, p, &pb) && (right || orient(u, v, p) == Orientation::Clockwise)
+            {
                 winding -= 1;
+            }
+            None
+        };
+        if lo == hi {
+            for &i in &self.bands[lo] {
+                if let Some(r) = visit(i as usize) {
+                    return r;
+                }
+            }
+        } else {
+            // p's box meets two bands (it lies on a band border): every edge, once.
+            for i in 0..n {
+                if self.pts[i] != self.pts[(i + 1) % n]
+                    && let Some(r) = visit(i)
+                {
+                    return r;
+                }
             }
         }
         if winding != 0 {
             PolygonPosition::Inside
         } else {
             PolygonPosition::Outside
+        }
+    }
+
+    /// Vertex `i`'s y is at most p's, from the boxes when they are apart, else exactly.
+    fn y_le(&self, i: usize, p: &Point, pb: &Aabb) -> bool {
+        let b = &self.vboxes[i];
+        if b.max_y < pb.min_y {
+            true
+        } else if b.min_y > pb.max_y {
+            false
+        } else {
+            self.pts[i].y() <= p.y()
         }
     }
 }
@@ -428,6 +542,85 @@ mod tests {
             }
         }
         assert_eq!(overlapping_pairs_between(left, right), expected);
+    }
+
+    /// Histogram polygons (many edges at every height, the locator's worst case) and star
+    /// polygons, queried at vertices, edge points, random rationals and points just off the
+    /// edges: the banded locator answers as the plain exact scan does.
+    #[test]
+    fn banded_locator_matches_exact_point_in_polygon() {
+        let mut s = 11u64;
+        let mut next = |m: i64| -> i64 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 33) as i64) % m
+        };
+        for round in 0..12 {
+            let poly: Vec<Point> = if round % 2 == 0 {
+                let cols = 20 + next(60);
+                let mut h: Vec<i64> = Vec::new();
+                for i in 0..cols {
+                    let mut v = 1 + next(200);
+                    while i > 0 && v == h[i as usize - 1] {
+                        v = 1 + next(200);
+                    }
+                    h.push(v);
+                }
+                let mut pts = vec![(0, 0), (cols * 4, 0), (cols * 4, h[cols as usize - 1])];
+                for i in (1..cols).rev() {
+                    pts.push((i * 4, h[i as usize]));
+                    pts.push((i * 4, h[i as usize - 1]));
+                }
+                pts.push((0, h[0]));
+                pts.into_iter()
+                    .map(|(x, y)| Point::from_i64(x, y))
+                    .collect()
+            } else {
+                let k = 40 + next(100) as usize;
+                (0..k)
+                    .map(|i| {
+                        let a = i as f64 / k as f64 * std::f64::consts::TAU;
+                        let r = 50.0 + next(100) as f64;
+                        Point::from_i64((r * a.cos()).round() as i64, (r * a.sin()).round() as i64)
+                    })
+                    .collect()
+            };
+            let loc = PolygonLocator::new(poly.clone());
+            let mut queries: Vec<Point> = poly.clone();
+            for i in 0..poly.len() {
+                let (a, b) = (&poly[i], &poly[(i + 1) % poly.len()]);
+                queries.push(Point::midpoint(a, b));
+                let (ax, ay) = a.to_f64();
+                let (bx, by) = b.to_f64();
+                // Just off the edge's midpoint on either side.
+                let (mx, my) = ((ax + bx) / 2.0, (ay + by) / 2.0);
+                for d in [-1, 1] {
+                    queries.push(
+                        Point::from_ratios(
+                            (mx * 1000.0).round() as i64 + d,
+                            1000,
+                            (my * 1000.0).round() as i64 - d,
+                            1000,
+                        )
+                        .unwrap(),
+                    );
+                }
+            }
+            for _ in 0..400 {
+                queries.push(
+                    Point::from_ratios(next(50_000) - 5_000, 97, next(50_000) - 20_000, 89)
+                        .unwrap(),
+                );
+            }
+            for p in &queries {
+                assert_eq!(
+                    loc.locate(p),
+                    point_in_polygon(p, &poly),
+                    "round {round}: {p}"
+                );
+            }
+        }
     }
 
     #[test]
