@@ -1,52 +1,7 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { ALL_LAYERS, DARK, LIGHT, ScreenBuffer, type Scene, type View, drawScene } from '../../web/src/render/draw';
 import { offscreenSupported } from '../../web/src/render/renderer';
-
-// A recording stand-in for Path2D and the 2D context (node has neither).
-class FakePath {
-  segments = 0;
-  arcs = 0;
-  closes = 0;
-  moveTo(): void {}
-  lineTo(): void {
-    this.segments++;
-  }
-  arc(): void {
-    this.arcs++;
-  }
-  closePath(): void {
-    this.closes++;
-  }
-}
-
-interface Op {
-  op: string;
-  style?: string;
-  path?: FakePath;
-  args?: number[];
-}
-
-function fakeCtx(): { ctx: CanvasRenderingContext2D; ops: Op[] } {
-  const ops: Op[] = [];
-  const state: Record<string, unknown> = {};
-  const ctx = {
-    setTransform: (...args: number[]) => ops.push({ op: 'setTransform', args }),
-    fillRect: (...args: number[]) => ops.push({ op: 'fillRect', style: state['fillStyle'] as string, args }),
-    fill: (p?: FakePath) => ops.push({ op: 'fill', style: state['fillStyle'] as string, ...(p ? { path: p } : {}) }),
-    stroke: (p?: FakePath) => ops.push({ op: 'stroke', style: state['strokeStyle'] as string, ...(p ? { path: p } : {}) }),
-    beginPath: () => {},
-    arc: () => {},
-    moveTo: () => {},
-    lineTo: () => {},
-  };
-  const proxy = new Proxy(ctx, {
-    set(_t, key, value) {
-      state[String(key)] = value;
-      return true;
-    },
-  });
-  return { ctx: proxy as unknown as CanvasRenderingContext2D, ops };
-}
+import { FakePath, fakeCtx } from './fake-canvas';
 
 beforeAll(() => {
   (globalThis as unknown as { Path2D: unknown }).Path2D = FakePath;
@@ -99,6 +54,39 @@ describe('drawScene', () => {
     expect(ops.some((o) => o.style === LIGHT.boundary)).toBe(false);
     const hover = ops.filter((o) => o.style === LIGHT.hover);
     expect(hover.map((o) => o.op).sort()).toEqual(['fill', 'stroke']);
+  });
+
+  it('large meshes: only segments on screen are stroked, and dots become squares', () => {
+    // A strip of 2 x 1,600 unit right triangles (over LARGE_MESH_TRIANGLES).
+    const m = 1601;
+    const pos = new Float64Array(4 * m);
+    for (let i = 0; i < m; i++) pos.set([i, 0, i, 1], 4 * i);
+    const tri: number[] = [];
+    for (let i = 0; i + 1 < m; i++) tri.push(2 * i, 2 * i + 2, 2 * i + 3, 2 * i, 2 * i + 3, 2 * i + 1);
+    const large: Scene = {
+      points: pos.slice(0, 8),
+      boundary: new Uint32Array([]),
+      constraints: new Uint32Array([]),
+      mesh: { positions: pos, numInput: 0, triangles: new Uint32Array(tri) },
+      markers: [],
+    };
+    const edgesOf = (v: View) => {
+      const { ctx, ops } = fakeCtx();
+      drawScene(ctx, v, large, ALL_LAYERS, LIGHT, new ScreenBuffer());
+      return ops.find((o) => o.op === 'stroke' && o.style === LIGHT.edge)?.path?.segments ?? 0;
+    };
+    // Every inner edge is listed once per direction without `constrained`: 2 per inner edge.
+    const all = edgesOf({ cx: 800, cy: 0.5, scale: 1.3, width: 2200, height: 100, dpr: 1 });
+    expect(all).toBeGreaterThan(2 * 3 * 1600 * 0.9);
+    // Zoomed on units 0-3: a few dozen segments at most.
+    const near = edgesOf({ cx: 1.5, cy: 0.5, scale: 100, width: 300, height: 200, dpr: 1 });
+    expect(near).toBeGreaterThan(0);
+    expect(near).toBeLessThan(60);
+    const { ctx, ops } = fakeCtx();
+    drawScene(ctx, { cx: 800, cy: 0.5, scale: 1.3, width: 2200, height: 100, dpr: 1 }, large, ALL_LAYERS, LIGHT, new ScreenBuffer());
+    const dots = ops.find((o) => o.op === 'fill' && o.style === LIGHT.steiner)?.path;
+    expect(dots?.arcs).toBe(0);
+    expect(dots?.segments).toBeGreaterThan(0);
   });
 
   it('maps world to device space with y up (screen buffer)', () => {

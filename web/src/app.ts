@@ -52,8 +52,10 @@ export class App implements Host, Commands {
   constructor() {
     this.renderer = new Renderer($('canvas') as HTMLCanvasElement);
     this.renderer.onError = (message) => this.log('error', undefined, message);
-    this.renderer.onDrawn = (frames) => {
-      $('canvas').dataset['frames'] = String(frames);
+    this.renderer.onDrawn = (frames, ms) => {
+      const c = $('canvas');
+      c.dataset['drawMs'] = ms.toFixed(2);
+      c.dataset['frames'] = String(frames);
     };
     this.inspector = new Inspector(this.renderer);
     this.theme = new ThemeControl(this.renderer);

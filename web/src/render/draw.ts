@@ -4,6 +4,7 @@
 // jitter in a float32 canvas transform when zoomed in).
 
 import { forEachEdgeOnce } from './edges';
+import { LARGE_MESH_TRIANGLES } from './messages';
 
 export interface Mesh {
   /** x, y per vertex (NaN = dead) */
@@ -157,6 +158,23 @@ export class ScreenBuffer {
   }
 }
 
+/** The hovered triangle (world coordinates, 6 numbers), on a context set to CSS pixels. */
+export function drawHighlight(ctx: Ctx2D, view: View, highlight: Highlight, colors: Palette): void {
+  if (!highlight || highlight.length < 6) return;
+  const p = new Path2D();
+  p.moveTo(toScreenX(view, highlight[0] as number), toScreenY(view, highlight[1] as number));
+  p.lineTo(toScreenX(view, highlight[2] as number), toScreenY(view, highlight[3] as number));
+  p.lineTo(toScreenX(view, highlight[4] as number), toScreenY(view, highlight[5] as number));
+  p.closePath();
+  ctx.globalAlpha = 0.22;
+  ctx.fillStyle = colors.hover;
+  ctx.fill(p);
+  ctx.globalAlpha = 1;
+  ctx.strokeStyle = colors.hover;
+  ctx.lineWidth = 2;
+  ctx.stroke(p);
+}
+
 /**
  * Draws `scene` on `ctx` whose backing store is `view.width * dpr` x `view.height * dpr`.
  * Path2D must exist in the calling realm (windows and workers both have it).
@@ -184,10 +202,23 @@ export function drawScene(
   const mesh = scene.mesh;
   const pos = mesh ? mesh.positions : scene.points;
   const xy = buf.fill(pos, view);
+  // Large meshes: segments wholly off screen or shorter than a fifth of a pixel are skipped, and
+  // segments get butt caps (round caps cost as much as the lines; at this density the look of
+  // joined outlines they give is lost anyway). Zoomed in, only what is visible is stroked.
+  const large = (mesh?.triangles?.length ?? 0) / 3 > LARGE_MESH_TRIANGLES || pos.length / 2 > LARGE_MESH_TRIANGLES;
+  const [W, H] = [view.width, view.height];
+  const visible = (x0: number, y0: number, x1: number, y1: number): boolean =>
+    !((x0 < -2 && x1 < -2) || (x0 > W + 2 && x1 > W + 2) || (y0 < -2 && y1 < -2) || (y0 > H + 2 && y1 > H + 2));
   const seg = (p: Path2D, a: number, b: number): void => {
-    p.moveTo(xy[2 * a] as number, xy[2 * a + 1] as number);
-    p.lineTo(xy[2 * b] as number, xy[2 * b + 1] as number);
+    const x0 = xy[2 * a] as number;
+    const y0 = xy[2 * a + 1] as number;
+    const x1 = xy[2 * b] as number;
+    const y1 = xy[2 * b + 1] as number;
+    if (large && (!visible(x0, y0, x1, y1) || Math.abs(x1 - x0) + Math.abs(y1 - y0) < 0.2)) return;
+    p.moveTo(x0, y0);
+    p.lineTo(x1, y1);
   };
+  if (large) ctx.lineCap = 'butt';
 
   // Obtuse triangles (filled), then all triangle edges.
   if (mesh) {
@@ -243,20 +274,7 @@ export function drawScene(
     }
   }
 
-  if (highlight && highlight.length >= 6) {
-    const p = new Path2D();
-    p.moveTo(sx(highlight[0] as number), sy(highlight[1] as number));
-    p.lineTo(sx(highlight[2] as number), sy(highlight[3] as number));
-    p.lineTo(sx(highlight[4] as number), sy(highlight[5] as number));
-    p.closePath();
-    ctx.globalAlpha = 0.22;
-    ctx.fillStyle = colors.hover;
-    ctx.fill(p);
-    ctx.globalAlpha = 1;
-    ctx.strokeStyle = colors.hover;
-    ctx.lineWidth = 2;
-    ctx.stroke(p);
-  }
+  drawHighlight(ctx, view, highlight, colors);
 
   // Input geometry: constraints, then the boundary on top.
   const ip = scene.points;
@@ -299,8 +317,14 @@ export function drawScene(
       const X = xy[2 * v] as number;
       const Y = xy[2 * v + 1] as number;
       if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
-      p.moveTo(X + r, Y);
-      p.arc(X, Y, r, 0, 2 * Math.PI);
+      if (large) {
+        // Squares: at under two pixels they look like the round dots and fill far faster.
+        if (X < -r || Y < -r || X > W + r || Y > H + r) continue;
+        p.rect(X - r, Y - r, 2 * r, 2 * r);
+      } else {
+        p.moveTo(X + r, Y);
+        p.arc(X, Y, r, 0, 2 * Math.PI);
+      }
     }
     ctx.fillStyle = color;
     ctx.fill(p);

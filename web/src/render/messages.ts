@@ -11,7 +11,8 @@ export type RenderRequest =
   | { type: 'palette'; palette: Palette }
   | { type: 'highlight'; highlight: Highlight };
 
-export type RenderReply = { type: 'drawn'; frames: number } | { type: 'error'; message: string };
+/** `ms`: how long the frame took to draw (benchmarks read it from the canvas's data-draw-ms). */
+export type RenderReply = { type: 'drawn'; frames: number; ms: number } | { type: 'error'; message: string };
 
 /** Above this many triangles, new scenes (solver snapshots) are drawn at most LARGE_MESH_FPS times a second. */
 export const LARGE_MESH_TRIANGLES = 2000;

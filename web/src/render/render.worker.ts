@@ -1,37 +1,15 @@
 /// <reference lib="webworker" />
 // Render worker: owns the canvas (transferred with transferControlToOffscreen) and draws every
 // frame, so rasterising thousands of triangles never blocks the page's main thread. The page
-// sends the scene, the camera, layers, palette and the hovered triangle; frames are coalesced
-// to one per animation frame, and large meshes are drawn at most LARGE_MESH_FPS times a second
-// (the solver shares the cores with this worker).
+// sends the scene, the camera, layers, palette and the hovered triangle; painter.ts coalesces
+// frames, caps solver snapshots of large meshes and moves a cached frame while the camera moves.
 
-import { type RenderReply, type RenderRequest, LARGE_MESH_FPS, LARGE_MESH_TRIANGLES } from './messages';
-import {
-  ALL_LAYERS,
-  type Highlight,
-  LIGHT,
-  type Layers,
-  type Palette,
-  type Scene,
-  ScreenBuffer,
-  type View,
-  drawScene,
-} from './draw';
+import type { RenderReply, RenderRequest } from './messages';
+import { Painter } from './painter';
 
 declare const self: DedicatedWorkerGlobalScope;
 
-let canvas: OffscreenCanvas | undefined;
-let ctx: OffscreenCanvasRenderingContext2D | undefined;
-let view: View = { cx: 0, cy: 0, scale: 1, width: 1, height: 1, dpr: 1 };
-let scene: Scene | undefined;
-let layers: Layers = { ...ALL_LAYERS };
-let colors: Palette = LIGHT;
-let highlight: Highlight;
-const buf = new ScreenBuffer();
-let pending = false;
-let capTimer: ReturnType<typeof setTimeout> | undefined;
-let lastDraw = -Infinity;
-let frames = 0;
+let painter: Painter | undefined;
 
 function post(r: RenderReply): void {
   self.postMessage(r);
@@ -46,80 +24,46 @@ const raf: (cb: () => void) => void =
         setTimeout(cb, 16);
       };
 
-function request(capped: boolean): void {
-  if (pending) return;
-  if (capped) {
-    if (capTimer !== undefined) return;
-    const wait = lastDraw + 1000 / LARGE_MESH_FPS - performance.now();
-    if (wait > 0) {
-      capTimer = setTimeout(() => {
-        capTimer = undefined;
-        request(false);
-      }, wait);
-      return;
-    }
-  }
-  pending = true;
-  raf(() => {
-    pending = false;
-    draw();
-  });
-}
-
-function draw(): void {
-  if (!canvas || !ctx) return;
-  lastDraw = performance.now();
-  const w = Math.max(1, Math.round(view.width * view.dpr));
-  const h = Math.max(1, Math.round(view.height * view.dpr));
-  if (canvas.width !== w || canvas.height !== h) {
-    canvas.width = w;
-    canvas.height = h;
-  }
-  try {
-    drawScene(ctx, view, scene, layers, colors, buf, highlight);
-    frames++;
-    post({ type: 'drawn', frames });
-  } catch (err) {
-    post({ type: 'error', message: err instanceof Error ? err.message : String(err) });
-  }
-}
-
 self.onmessage = (ev: MessageEvent<RenderRequest>): void => {
   const m = ev.data;
+  if (m.type === 'init') {
+    const ctx = m.canvas.getContext('2d', { alpha: false });
+    if (!ctx) {
+      post({ type: 'error', message: '2D context is not available on the OffscreenCanvas' });
+      return;
+    }
+    painter = new Painter(
+      { canvas: m.canvas, ctx },
+      {
+        raf,
+        makeCache: (w, h) => {
+          const canvas = new OffscreenCanvas(w, h);
+          const c = canvas.getContext('2d', { alpha: false });
+          return c ? { canvas, ctx: c } : undefined;
+        },
+        drawn: (frames, ms) => post({ type: 'drawn', frames, ms }),
+        error: (message) => post({ type: 'error', message }),
+      },
+    );
+    painter.setView(m.view);
+    return;
+  }
+  if (!painter) return;
   switch (m.type) {
-    case 'init': {
-      canvas = m.canvas;
-      const c = canvas.getContext('2d', { alpha: false });
-      if (!c) {
-        post({ type: 'error', message: '2D context is not available on the OffscreenCanvas' });
-        return;
-      }
-      ctx = c;
-      view = m.view;
-      request(false);
+    case 'scene':
+      painter.setScene(m.scene, m.immediate);
       return;
-    }
-    case 'scene': {
-      scene = m.scene;
-      const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
-      request(!m.immediate && triangles > LARGE_MESH_TRIANGLES);
-      return;
-    }
     case 'view':
-      view = m.view;
-      request(false);
+      painter.setView(m.view);
       return;
     case 'layers':
-      layers = m.layers;
-      request(false);
+      painter.setLayers(m.layers);
       return;
     case 'palette':
-      colors = m.palette;
-      request(false);
+      painter.setPalette(m.palette);
       return;
     case 'highlight':
-      highlight = m.highlight;
-      request(false);
+      painter.setHighlight(m.highlight);
       return;
   }
 };

@@ -4,18 +4,9 @@
 // without it (old browsers, or `?render=main`) the same drawScene runs here on rAF.
 
 import { type Bounds, Camera, boundsOf, screen } from './camera';
-import {
-  ALL_LAYERS,
-  type Highlight,
-  LIGHT,
-  type Layers,
-  type Palette,
-  type Scene,
-  ScreenBuffer,
-  type View,
-  drawScene,
-} from './draw';
-import { LARGE_MESH_FPS, LARGE_MESH_TRIANGLES, type RenderReply, type RenderRequest } from './messages';
+import { ALL_LAYERS, type Highlight, type Layers, type Palette, type Scene, type View } from './draw';
+import type { RenderReply, RenderRequest } from './messages';
+import { Painter } from './painter';
 
 export type { Layers, Marker, Mesh, Scene } from './draw';
 
@@ -61,77 +52,46 @@ class WorkerBackend implements Backend {
   }
 }
 
-/** Fallback: draws on the main thread, one frame per rAF, large meshes capped. */
+/** Fallback: draws on the main thread with the same frame loop as the render worker. */
 class MainBackend implements Backend {
   readonly mode = 'main';
-  private readonly ctx: CanvasRenderingContext2D;
-  private readonly buf = new ScreenBuffer();
-  private v: View = { cx: 0, cy: 0, scale: 1, width: 1, height: 1, dpr: 1 };
-  private s: Scene | undefined;
-  private l: Layers = { ...ALL_LAYERS };
-  private p: Palette = LIGHT;
-  private h: Highlight;
-  private frame = 0;
-  private capTimer: ReturnType<typeof setTimeout> | undefined;
-  private lastDraw = -Infinity;
-  frames = 0;
-  onDrawn: ((frames: number) => void) | undefined;
+  private readonly painter: Painter;
+  onDrawn: ((frames: number, ms: number) => void) | undefined;
+  onError: ((message: string) => void) | undefined;
 
-  constructor(private readonly canvas: HTMLCanvasElement) {
+  constructor(canvas: HTMLCanvasElement) {
     const ctx = canvas.getContext('2d', { alpha: false });
     if (!ctx) throw new Error('2D canvas is not available');
-    this.ctx = ctx;
-  }
-  private request(capped: boolean): void {
-    if (this.frame !== 0) return;
-    if (capped) {
-      if (this.capTimer !== undefined) return;
-      const wait = this.lastDraw + 1000 / LARGE_MESH_FPS - performance.now();
-      if (wait > 0) {
-        this.capTimer = setTimeout(() => {
-          this.capTimer = undefined;
-          this.request(false);
-        }, wait);
-        return;
-      }
-    }
-    this.frame = requestAnimationFrame(() => {
-      this.frame = 0;
-      this.draw();
-    });
-  }
-  private draw(): void {
-    this.lastDraw = performance.now();
-    const w = Math.max(1, Math.round(this.v.width * this.v.dpr));
-    const h = Math.max(1, Math.round(this.v.height * this.v.dpr));
-    if (this.canvas.width !== w || this.canvas.height !== h) {
-      this.canvas.width = w;
-      this.canvas.height = h;
-    }
-    drawScene(this.ctx, this.v, this.s, this.l, this.p, this.buf, this.h);
-    this.frames++;
-    this.onDrawn?.(this.frames);
+    this.painter = new Painter(
+      { canvas, ctx },
+      {
+        raf: (cb) => requestAnimationFrame(() => cb()),
+        makeCache: (w, h) => {
+          const c = document.createElement('canvas');
+          c.width = w;
+          c.height = h;
+          const cctx = c.getContext('2d', { alpha: false });
+          return cctx ? { canvas: c, ctx: cctx } : undefined;
+        },
+        drawn: (frames, ms) => this.onDrawn?.(frames, ms),
+        error: (message) => this.onError?.(`drawing failed: ${message}`),
+      },
+    );
   }
   scene(scene: Scene | undefined, immediate: boolean): void {
-    this.s = scene;
-    const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
-    this.request(!immediate && triangles > LARGE_MESH_TRIANGLES);
+    this.painter.setScene(scene, immediate);
   }
   view(view: View): void {
-    this.v = view;
-    this.request(false);
+    this.painter.setView(view);
   }
   layers(layers: Layers): void {
-    this.l = layers;
-    this.request(false);
+    this.painter.setLayers(layers);
   }
   palette(p: Palette): void {
-    this.p = p;
-    this.request(false);
+    this.painter.setPalette(p);
   }
   highlight(h: Highlight): void {
-    this.h = h;
-    this.request(false);
+    this.painter.setHighlight(h);
   }
 }
 
@@ -162,8 +122,8 @@ export class Renderer {
   /** called with the world coordinates under the pointer (or undefined when it leaves) */
   onPointer: ((x: number, y: number) => void) | undefined;
   onLeave: (() => void) | undefined;
-  /** frames drawn so far (from whichever backend draws) */
-  onDrawn: ((frames: number) => void) | undefined;
+  /** frames drawn so far (from whichever backend draws) and the last one's drawing time (ms) */
+  onDrawn: ((frames: number, ms: number) => void) | undefined;
   /** called after any camera change (pan, zoom, fit, resize) */
   onView: (() => void) | undefined;
   /** drawing problems (render worker errors) */
@@ -182,7 +142,7 @@ export class Renderer {
         const wb = new WorkerBackend(worker, off, this.view());
         worker.onmessage = (ev: MessageEvent<RenderReply>) => {
           const r = ev.data;
-          if (r.type === 'drawn') this.onDrawn?.(r.frames);
+          if (r.type === 'drawn') this.onDrawn?.(r.frames, r.ms);
           else this.onError?.(`drawing failed: ${r.message}`);
         };
         worker.onerror = (ev) => {
@@ -197,7 +157,8 @@ export class Renderer {
     }
     if (!backend) {
       const mb = new MainBackend(canvas);
-      mb.onDrawn = (n) => this.onDrawn?.(n);
+      mb.onDrawn = (n, ms) => this.onDrawn?.(n, ms);
+      mb.onError = (message) => this.onError?.(message);
       backend = mb;
     }
     this.backend = backend;
