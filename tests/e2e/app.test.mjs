@@ -14,6 +14,7 @@ import { fileURLToPath } from 'node:url';
 import { strFromU8, strToU8, unzipSync, zipSync } from 'fflate';
 import { chromium } from 'playwright-core';
 import { createServer, preview } from 'vite';
+import { orthoHistogram } from '../fixtures/large-instances.mjs';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const FIX = join(ROOT, 'tests/web-fixtures');
@@ -782,6 +783,42 @@ describe('nonobtuse web app', () => {
       await p.waitForSelector('#verdict[data-state="verified"][data-steiner="3"]');
       const elapsed = await p.textContent('#s-elapsed');
       assert.match(elapsed, /^[\d.]+ (ms|s) \/ 10 min 0 s$/, `stopped in seconds, not at the 600 s budget (${elapsed})`);
+    });
+  });
+
+  test('a 10,000-vertex orthogonal polygon loads, pans and zooms, and is solved in a worker to a verified solution', async () => {
+    const inst = orthoHistogram(4999, 1);
+    const file = join(scratch, `${inst.instance_uid}.instance.json`);
+    writeFileSync(file, JSON.stringify(inst));
+    await onFreshPage(async (p) => {
+      const frames = async () => Number((await p.getAttribute('#canvas', 'data-frames')) ?? 0);
+      const redrawn = (n) => p.waitForFunction((k) => Number(document.getElementById('canvas')?.dataset.frames ?? 0) > k, n);
+      await p.setInputFiles('#file-input', [file]);
+      await p.waitForFunction((u) => document.getElementById('canvas')?.dataset.uid === u, inst.instance_uid, { timeout: 60_000 });
+      const box = await p.locator('#canvas').boundingBox();
+      const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+      let n = await frames();
+      await p.mouse.move(cx, cy);
+      await p.mouse.down();
+      await p.mouse.move(cx + 80, cy + 30, { steps: 4 });
+      await p.mouse.up();
+      await redrawn(n);
+      n = await frames();
+      await p.mouse.wheel(0, -480);
+      await redrawn(n);
+      await p.fill('#budget', '2');
+      await p.click('#start');
+      await p.waitForSelector(`#instances li[data-uid="${inst.instance_uid}"][data-status="verified"]`, { timeout: 180_000 });
+      await p.waitForSelector('#verdict[data-state="verified"]');
+      // Zoomed in on the solved mesh: the view still draws after the run.
+      n = await frames();
+      await p.mouse.wheel(0, -480);
+      await redrawn(n);
+      await p.screenshot({ path: join(OUT, 'large-ortho.png') });
+      const { file: sol, text } = await downloadText(p);
+      assert.equal(JSON.parse(text).instance_uid, inst.instance_uid);
+      const report = cliVerify(file, sol);
+      assert.equal(report.obtuse_triangles, 0, 'the downloaded solution is non-obtuse');
     });
   });
 
