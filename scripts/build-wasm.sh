@@ -5,7 +5,7 @@
 #   WASM_OPT=auto (default: release builds run binaryen's wasm-opt -O3 when the npm devDependency
 #            is installed, else say so and go on) | 1 (required: fail without it) | 0 (skip)
 # The release build turns on wasm SIMD (simd128; Chrome 91+, Firefox 89+, Safari 16.4+): with
-# wasm-opt it runs the same steps in about 7% less CPU (README, "Speed of the page").
+# wasm-opt it runs the same steps in about 7% less CPU (docs/performance.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
