@@ -27,8 +27,7 @@ import { execFile } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import { join, resolve } from 'node:path';
-import { preview } from 'vite';
-import { COMMON_OPTIONS, ROOT, defaultCli, f0, f1, f2, freePort, launch, loadInstance, median, parseOptions, readSet, run, table } from './common.mjs';
+import { COMMON_OPTIONS, ROOT, defaultCli, f0, f1, f2, launch, loadInstance, median, parseOptions, readSet, run, servePreview, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`bench:app: ${msg}`);
@@ -96,14 +95,8 @@ async function main() {
   console.log(`# budget ${o.time} s, seed ${o.seed}, ${o.workers} page worker(s) vs native --jobs ${o.workers}, ${o.reps} rep(s); native ${o.cli}`);
   console.log('# the machine may be shared: quote ratios of these side-by-side runs, not absolute figures');
   console.log('');
-  const port = await freePort();
-  const server = await preview({
-    configFile: join(ROOT, 'vite.config.ts'),
-    root: join(ROOT, 'web'),
-    logLevel: 'warn',
-    build: { outDir: o.dist },
-    preview: { port, strictPort: true, host: '127.0.0.1' },
-  });
+  const server = await servePreview(o.dist);
+  const port = server.port;
   const browser = await launch();
   const rows = [];
   const sums = { nSteps: 0, pSteps: 0, nSteiner: 0, pSteiner: 0, firstRatios: [] };
@@ -146,7 +139,7 @@ async function main() {
     }
   } finally {
     await browser.close();
-    await new Promise((r) => server.httpServer.close(() => r()));
+    await server.close();
   }
   table(['instance', 'n', 'native_steps', 'page_steps', 'steps_ratio', 'native_steiner', 'page_steiner', 'native_first_ms', 'page_first_ms', 'first_ratio', 'pause_ms', 'snapshots', 'result'], rows);
   console.log('');

@@ -141,6 +141,21 @@ export function table(head, rows) {
   for (const r of rows) console.log(line(r));
 }
 
+/** Serves the built app in `dist` on a free 127.0.0.1 port (vite preview): its base URL and a
+ * close function. */
+export async function servePreview(dist) {
+  const { preview } = await import('vite');
+  const port = await freePort();
+  const server = await preview({
+    configFile: join(ROOT, 'vite.config.ts'),
+    root: join(ROOT, 'web'),
+    logLevel: 'warn',
+    build: { outDir: dist },
+    preview: { port, strictPort: true, host: '127.0.0.1' },
+  });
+  return { port, url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => server.httpServer.close(() => r())) };
+}
+
 export async function launch() {
   return chromium.launch({
     executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',

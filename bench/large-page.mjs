@@ -18,9 +18,8 @@
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { join } from 'node:path';
-import { preview } from 'vite';
 import { orthoHistogram, pointSet } from '../tests/fixtures/large-instances.mjs';
-import { COMMON_OPTIONS, ROOT, f0, f1, f2, freePort, launch, loadInstance, median, parseOptions, run, table } from './common.mjs';
+import { COMMON_OPTIONS, ROOT, f0, f1, f2, launch, loadInstance, median, parseOptions, run, servePreview, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`bench:large: ${msg}`);
@@ -132,14 +131,8 @@ async function main() {
   console.log(`# ${new Date().toISOString()}  ${os.cpus().length} core(s); load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')}`);
   console.log(`# budget ${o.time} s, ${o.pans} pan/zoom gestures before and during the search; 1440×900, app defaults`);
   console.log('');
-  const port = await freePort();
-  const server = await preview({
-    configFile: join(ROOT, 'vite.config.ts'),
-    root: join(ROOT, 'web'),
-    logLevel: 'warn',
-    build: { outDir: o.dist },
-    preview: { port, strictPort: true, host: '127.0.0.1' },
-  });
+  const server = await servePreview(o.dist);
+  const port = server.port;
   const browser = await launch();
   const dir = mkdtempSync(join(os.tmpdir(), 'bench-large-'));
   const rows = [];
@@ -158,7 +151,7 @@ async function main() {
     }
   } finally {
     await browser.close();
-    await new Promise((r) => server.httpServer.close(() => r()));
+    await server.close();
     rmSync(dir, { recursive: true, force: true });
   }
   table(['instance', 'n', 'load_ms', 'frames', 'draw_med', 'draw_p95', 'draw_max', '>16.7ms',

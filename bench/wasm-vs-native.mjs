@@ -40,8 +40,7 @@ import { execFile } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import { join, resolve } from 'node:path';
-import { preview } from 'vite';
-import { COMMON_OPTIONS, ROOT, defaultCli, f0, f1, f2, freePort, geomean, launch, loadInstance, median, parseOptions, readSet, run, table } from './common.mjs';
+import { COMMON_OPTIONS, ROOT, defaultCli, f0, f1, f2, geomean, launch, loadInstance, median, parseOptions, readSet, run, servePreview, table } from './common.mjs';
 
 function usage(msg) {
   if (msg) console.error(`bench:wasm: ${msg}`);
@@ -327,15 +326,9 @@ async function main() {
   console.log(`# node ${process.version}; chromium ${process.env.CHROMIUM_PATH ?? '/usr/bin/chromium'}; ${instances.length} instance(s)`);
   console.log('');
 
-  const port = await freePort();
-  const server = await preview({
-    configFile: join(ROOT, 'vite.config.ts'),
-    root: join(ROOT, 'web'),
-    logLevel: 'warn',
-    build: { outDir: o.dist },
-    preview: { port, strictPort: true, host: '127.0.0.1' },
-  });
-  const baseUrl = `http://127.0.0.1:${port}/`;
+  const server = await servePreview(o.dist);
+  const port = server.port;
+  const baseUrl = server.url;
   const browser = await launch();
   try {
     if (o.compare) {
@@ -385,7 +378,7 @@ async function main() {
     }
   } finally {
     await browser.close();
-    await new Promise((r) => server.httpServer.close(() => r()));
+    await server.close();
   }
 }
 
