@@ -49,12 +49,14 @@
 mod build;
 mod check;
 mod error;
+mod frozen;
 mod journal;
 mod ops;
 
 use nonobtuse_exact::Point;
 
 pub use error::{CdtError, InsertError, RemoveError};
+pub use frozen::Frozen;
 pub use journal::Checkpoint;
 pub(crate) use journal::Undo;
 
@@ -399,46 +401,8 @@ impl Cdt {
         self.sorted_region_edges(|t, i| t.cons(i))
     }
 
-    /// The edges `keep` selects of region triangles, each once as `[min, max]`, in
-    /// lexicographic order. Bucketed by the smaller vertex (buckets hold a vertex's few
-    /// neighbours), so it takes time linear in the triangulation: the solver writes the whole
-    /// solution on every improvement, and a comparison sort of all edges dominated that on
-    /// states of tens of thousands of points.
     fn sorted_region_edges(&self, keep: impl Fn(&Tri, usize) -> bool) -> Vec<[VertexId; 2]> {
-        let mut start = vec![0u32; self.points.len() + 1];
-        let each = |f: &mut dyn FnMut(VertexId, VertexId)| {
-            for t in self.tris.iter().filter(|t| t.alive() && t.region()) {
-                for i in 0..3 {
-                    if keep(t, i) {
-                        let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
-                        f(a.min(b), a.max(b));
-                    }
-                }
-            }
-        };
-        each(&mut |a, _| start[a as usize + 1] += 1);
-        for v in 1..start.len() {
-            start[v] += start[v - 1];
-        }
-        let mut fill = start.clone();
-        let mut high = vec![0 as VertexId; *start.last().unwrap_or(&0) as usize];
-        each(&mut |a, b| {
-            high[fill[a as usize] as usize] = b;
-            fill[a as usize] += 1;
-        });
-        let mut out = Vec::with_capacity(high.len() / 2 + 1);
-        for a in 0..self.points.len() {
-            let bucket = &mut high[start[a] as usize..start[a + 1] as usize];
-            bucket.sort_unstable();
-            let mut last = None;
-            for &b in bucket.iter() {
-                if last != Some(b) {
-                    out.push([a as VertexId, b]);
-                    last = Some(b);
-                }
-            }
-        }
-        out
+        sorted_region_edges(&self.tris, self.points.len(), keep)
     }
 
     /// The star of `v`: its incident live triangles in counter-clockwise order (for a vertex
@@ -557,6 +521,52 @@ impl Cdt {
             }
         }
     }
+}
+
+/// The edges `keep` selects of the region triangles among `tris` (vertex ids below
+/// `num_ids`), each once as `[min, max]`, in lexicographic order. Bucketed by the smaller
+/// vertex (buckets hold a vertex's few neighbours), so it takes time linear in the
+/// triangulation: a comparison sort of all edges dominated writing a solution on states of
+/// tens of thousands of points.
+pub(crate) fn sorted_region_edges(
+    tris: &[Tri],
+    num_ids: usize,
+    keep: impl Fn(&Tri, usize) -> bool,
+) -> Vec<[VertexId; 2]> {
+    let mut start = vec![0u32; num_ids + 1];
+    let each = |f: &mut dyn FnMut(VertexId, VertexId)| {
+        for t in tris.iter().filter(|t| t.alive() && t.region()) {
+            for i in 0..3 {
+                if keep(t, i) {
+                    let (a, b) = (t.v[nx(i)], t.v[pv(i)]);
+                    f(a.min(b), a.max(b));
+                }
+            }
+        }
+    };
+    each(&mut |a, _| start[a as usize + 1] += 1);
+    for v in 1..start.len() {
+        start[v] += start[v - 1];
+    }
+    let mut fill = start.clone();
+    let mut high = vec![0 as VertexId; *start.last().unwrap_or(&0) as usize];
+    each(&mut |a, b| {
+        high[fill[a as usize] as usize] = b;
+        fill[a as usize] += 1;
+    });
+    let mut out = Vec::with_capacity(high.len() / 2 + 1);
+    for a in 0..num_ids {
+        let bucket = &mut high[start[a] as usize..start[a + 1] as usize];
+        bucket.sort_unstable();
+        let mut last = None;
+        for &b in bucket.iter() {
+            if last != Some(b) {
+                out.push([a as VertexId, b]);
+                last = Some(b);
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

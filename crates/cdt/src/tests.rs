@@ -335,7 +335,24 @@ fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
     cdt.check_invariants().unwrap();
     let mut inserted = 0;
     let mut removed = 0;
+    // A frozen copy and what the state it was taken from had (see `Cdt::freeze`).
+    let mut frozen: Option<(Frozen, Vec<[VertexId; 2]>, Vec<(VertexId, Point)>)> = None;
     for step in 0..steps {
+        if step % 7 == 0 {
+            if let Some((f, edges, steiner)) = &frozen {
+                assert_eq!(&f.region_edges(), edges, "step {step}: frozen edges");
+                assert_eq!(f.steiner(), &steiner[..], "step {step}: frozen points");
+                assert_eq!(f.num_input(), cdt.num_input());
+            }
+            let steiner = cdt
+                .steiner_vertices()
+                .into_iter()
+                .map(|v| (v, cdt.point(v).clone()))
+                .collect();
+            let f = cdt.freeze();
+            assert_eq!(f.max_vertex_id(), cdt.max_vertex_id());
+            frozen = Some((f, cdt.region_edges(), steiner));
+        }
         let action = below(&mut rng, 10);
         let _ = cdt.take_changed_vertices();
         let stars_before = stars(&cdt);

@@ -12,7 +12,7 @@ mod stall;
 #[cfg(test)]
 mod tests;
 
-use nonobtuse_cdt::{Cdt, CdtError, TriId, VertexId};
+use nonobtuse_cdt::{Cdt, CdtError, Frozen, TriId, VertexId};
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 use rand_core::SeedableRng;
@@ -74,11 +74,39 @@ fn worth_copy(obtuse: usize, copied: usize, n: usize) -> bool {
         || obtuse.saturating_mul(10) <= copied.saturating_mul(9)
 }
 
+/// The best state so far, frozen: its solution is written only when a caller asks
+/// ([`Engine::best_solution`]). Writing it on every improvement (sorting all edges) was about
+/// a fifth of Phase B's time on states of 10,000 points; a frozen copy is a plain copy of
+/// the triangle slots and the Steiner points.
 #[derive(Clone)]
 struct Best {
     obtuse: usize,
     steiner: usize,
-    solution: Solution,
+    state: Frozen,
+}
+
+/// The solution of a frozen state of instance `uid`: the same file as
+/// [`solution_from_cdt`] of the state it was frozen from.
+fn solution_of(f: &Frozen, uid: &str) -> Solution {
+    let n = f.num_input();
+    let mut index = vec![usize::MAX; f.max_vertex_id().max(n)];
+    for (i, slot) in index.iter_mut().enumerate().take(n) {
+        *slot = i;
+    }
+    for (k, &(v, _)) in f.steiner().iter().enumerate() {
+        index[v as usize] = n + k;
+    }
+    let edges = f
+        .region_edges()
+        .into_iter()
+        .map(|[a, b]| [index[a as usize], index[b as usize]])
+        .collect();
+    Solution {
+        instance_uid: uid.to_string(),
+        steiner: f.steiner().iter().map(|(_, p)| p.clone()).collect(),
+        edges,
+        meta: serde_json::Map::new(),
+    }
 }
 
 /// The search state and its bookkeeping.
@@ -271,7 +299,7 @@ impl Engine {
     pub fn best_solution(&self) -> Option<Solution> {
         let now = (self.cdt.obtuse_count(), self.cdt.steiner_count());
         match &self.best {
-            Some(b) if (b.obtuse, b.steiner) <= now => Some(b.solution.clone()),
+            Some(b) if (b.obtuse, b.steiner) <= now => Some(solution_of(&b.state, &self.uid)),
             _ => Some(solution_from_cdt(&self.cdt, &self.uid)),
         }
     }
@@ -297,11 +325,10 @@ impl Engine {
             }
         };
         if better {
-            let solution = solution_from_cdt(&self.cdt, &self.uid);
             self.best = Some(Best {
                 obtuse,
                 steiner,
-                solution,
+                state: self.cdt.freeze(),
             });
         }
     }
