@@ -132,6 +132,7 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
     // to the nearest vertical edge.
     let mut segs: Vec<Seg> = hor.clone();
     let mut mask_of: HashMap<(i64, i64), u8> = masks.clone();
+    let mut rays: [Vec<(i64, i64)>; 2] = [Vec::new(), Vec::new()];
     for &(x, y) in &pts {
         let mask = match masks.get(&(x, y)) {
             Some(&mask) => mask,
@@ -139,15 +140,15 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
                 .entry((x, y))
                 .or_insert_with(|| off_boundary((x, y))),
         };
-        for dx in [-1i64, 1] {
-            if !has(mask, (dx, 1), (dx, -1)) {
-                continue;
+        for (k, dx) in [-1i64, 1].into_iter().enumerate() {
+            if has(mask, (dx, 1), (dx, -1)) {
+                rays[k].push((x, y));
             }
-            let hit = ver
-                .iter()
-                .filter(|&&(vx, y0, y1)| (vx - x) * dx > 0 && y0 <= y && y <= y1)
-                .map(|&(vx, _, _)| vx)
-                .min_by_key(|&vx| (vx - x).abs())?;
+        }
+    }
+    for (k, dx) in [-1i64, 1].into_iter().enumerate() {
+        for (&(x, y), hit) in rays[k].iter().zip(first_hits(&ver, &rays[k], dx)) {
+            let hit = hit?;
             segs.push((y, x.min(hit), x.max(hit)));
         }
     }
@@ -157,40 +158,30 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
         ends.insert((x0, y));
         ends.insert((x1, y));
     }
-    let mut chords: BTreeSet<Seg> = BTreeSet::new();
+    // Rays as (position along the ray, position across): (y, x).
+    let mut rays: [Vec<(i64, i64)>; 2] = [Vec::new(), Vec::new()];
     for &(x, y) in &ends {
         // An end that is neither a vertex nor an input point is a cut's end inside a
         // vertical edge: the region lies on one side of it only, so no chord.
         let Some(&mask) = mask_of.get(&(x, y)) else {
             continue;
         };
-        for dy in [-1i64, 1] {
-            if !has(mask, (1, dy), (-1, dy)) {
-                continue;
+        for (k, dy) in [-1i64, 1].into_iter().enumerate() {
+            if has(mask, (1, dy), (-1, dy)) {
+                rays[k].push((y, x));
             }
-            let hit = hor
-                .iter()
-                .filter(|&&(hy, x0, x1)| (hy - y) * dy > 0 && x0 <= x && x <= x1)
-                .map(|&(hy, _, _)| hy)
-                .min_by_key(|&hy| (hy - y).abs())?;
-            chords.insert((x, y.min(hit), y.max(hit)));
+        }
+    }
+    let mut chords: Vec<Seg> = Vec::new();
+    for (k, dy) in [-1i64, 1].into_iter().enumerate() {
+        for (&(y, x), hit) in rays[k].iter().zip(first_hits(&hor, &rays[k], dy)) {
+            let hit = hit?;
+            chords.push((x, y.min(hit), y.max(hit)));
         }
     }
     // Every crossing of a chord with a horizontal segment is a vertex of the arrangement.
-    segs.sort_unstable();
     let cap = MAX_POINTS_PER_INPUT * pts.len() + 64;
-    let mut out: BTreeSet<(i64, i64)> = ends;
-    for &(x, y0, y1) in &chords {
-        let from = segs.partition_point(|s| s.0 < y0);
-        for &(y, x0, x1) in segs[from..].iter().take_while(|s| s.0 <= y1) {
-            if x0 <= x && x <= x1 {
-                out.insert((x, y));
-            }
-        }
-        if out.len() > cap {
-            return None;
-        }
-    }
+    let out = crossings(ends, &chords, &segs, cap)?;
     let input: BTreeSet<(i64, i64)> = pts.iter().copied().collect();
     Some(
         out.into_iter()
@@ -198,6 +189,104 @@ pub fn rectangle_points(instance: &Instance) -> Option<Vec<Point>> {
             .map(|(x, y)| Point::from_i64(x, y))
             .collect(),
     )
+}
+
+/// For each ray `(c, p)` (position along the ray's axis, position across it), the first
+/// segment `(sc, lo, hi)` (at `sc` along the axis, spanning `lo..=hi` across) it meets going
+/// in direction `dir` (±1): the nearest `sc` strictly beyond `c` with `lo <= p <= hi`, or
+/// `None`. A sweep from the far end: segments enter a segment tree over the positions across
+/// (a range minimum of the signed distance) before the rays they can stop, so it takes
+/// O((segments + rays) log) time where a scan of all segments per ray was quadratic.
+fn first_hits(segs: &[Seg], rays: &[(i64, i64)], dir: i64) -> Vec<Option<i64>> {
+    let mut across: Vec<i64> = segs
+        .iter()
+        .flat_map(|s| [s.1, s.2])
+        .chain(rays.iter().map(|r| r.1))
+        .collect();
+    across.sort_unstable();
+    across.dedup();
+    let slot = |p: i64| across.partition_point(|&q| q < p);
+    let k = across.len();
+    // tree[k + i]: leaf of position `across[i]`; a node holds the least `dir * sc` of the
+    // segments covering its whole range (bottom-up segment tree, any k).
+    let mut tree = vec![i64::MAX; 2 * k];
+    let mut by_seg: Vec<&Seg> = segs.iter().collect();
+    by_seg.sort_unstable_by_key(|s| std::cmp::Reverse(dir * s.0));
+    let mut by_ray: Vec<usize> = (0..rays.len()).collect();
+    by_ray.sort_unstable_by_key(|&r| std::cmp::Reverse(dir * rays[r].0));
+    let mut out = vec![None; rays.len()];
+    let mut next = 0;
+    for r in by_ray {
+        let (c, p) = rays[r];
+        while next < by_seg.len() && dir * by_seg[next].0 > dir * c {
+            let &(sc, lo, hi) = by_seg[next];
+            let (mut l, mut h) = (slot(lo) + k, slot(hi) + 1 + k);
+            while l < h {
+                if l & 1 == 1 {
+                    tree[l] = tree[l].min(dir * sc);
+                    l += 1;
+                }
+                if h & 1 == 1 {
+                    h -= 1;
+                    tree[h] = tree[h].min(dir * sc);
+                }
+                l /= 2;
+                h /= 2;
+            }
+            next += 1;
+        }
+        let mut i = slot(p) + k;
+        let mut best = tree[i];
+        while i > 1 {
+            i /= 2;
+            best = best.min(tree[i]);
+        }
+        out[r] = (best != i64::MAX).then_some(dir * best);
+    }
+    out
+}
+
+/// `points` with every crossing `(x, y)` of a vertical chord `(x, y0, y1)` and a horizontal
+/// segment `(y, x0, x1)` added, or `None` once there are more than `cap`. A sweep upwards
+/// with the chords that span the current height ordered by x: time for the segments,
+/// chords and crossings.
+fn crossings(
+    mut points: BTreeSet<(i64, i64)>,
+    chords: &[Seg],
+    segs: &[Seg],
+    cap: usize,
+) -> Option<BTreeSet<(i64, i64)>> {
+    let mut starts: Vec<&Seg> = chords.iter().collect();
+    starts.sort_unstable_by_key(|c| c.1);
+    let mut stops: Vec<&Seg> = chords.iter().collect();
+    stops.sort_unstable_by_key(|c| c.2);
+    let mut rows: Vec<&Seg> = segs.iter().collect();
+    rows.sort_unstable();
+    let mut active: std::collections::BTreeMap<i64, u32> = std::collections::BTreeMap::new();
+    let (mut i, mut j) = (0, 0);
+    for &(y, x0, x1) in rows {
+        while i < starts.len() && starts[i].1 <= y {
+            *active.entry(starts[i].0).or_insert(0) += 1;
+            i += 1;
+        }
+        while j < stops.len() && stops[j].2 < y {
+            let x = stops[j].0;
+            if let Some(c) = active.get_mut(&x) {
+                *c -= 1;
+                if *c == 0 {
+                    active.remove(&x);
+                }
+            }
+            j += 1;
+        }
+        for (&x, _) in active.range(x0..=x1) {
+            points.insert((x, y));
+        }
+        if points.len() > cap {
+            return None;
+        }
+    }
+    Some(points)
 }
 
 #[cfg(test)]
@@ -276,6 +365,84 @@ pub(crate) mod tests {
             let mut cw = inst.clone();
             cw.boundary.reverse();
             assert_eq!(rectangle_points(&cw).unwrap(), pts, "seed {seed}");
+        }
+    }
+
+    /// The ray shooting and crossing sweeps against a scan of every segment, on the edges
+    /// of random histogram polygons with rays from their vertices and random points.
+    #[test]
+    fn sweeps_match_the_scans() {
+        for seed in 0..20 {
+            let inst = histogram(3 + 4 * seed as usize, seed);
+            let pts: Vec<(i64, i64)> = inst
+                .points
+                .iter()
+                .map(|p| {
+                    let [x, y, _] = p.homogeneous_i64().unwrap();
+                    (x, y)
+                })
+                .collect();
+            let (mut hor, mut ver): (Vec<Seg>, Vec<Seg>) = (Vec::new(), Vec::new());
+            for k in 0..pts.len() {
+                let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+                if a.1 == b.1 {
+                    hor.push((a.1, a.0.min(b.0), a.0.max(b.0)));
+                } else {
+                    ver.push((a.0, a.1.min(b.1), a.1.max(b.1)));
+                }
+            }
+            let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+            let mut next = |m: i64| -> i64 {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s % m as u64) as i64 - m / 2
+            };
+            let mut queries = pts.clone();
+            queries.extend((0..200).map(|_| (next(800), next(120))));
+            for (segs, rays) in [
+                (&ver, queries.clone()),
+                (&hor, queries.iter().map(|&(x, y)| (y, x)).collect()),
+            ] {
+                for dir in [-1, 1] {
+                    let scan: Vec<Option<i64>> = rays
+                        .iter()
+                        .map(|&(c, p)| {
+                            segs.iter()
+                                .filter(|s| (s.0 - c) * dir > 0 && s.1 <= p && p <= s.2)
+                                .map(|s| s.0)
+                                .min_by_key(|&sc| (sc - c).abs())
+                        })
+                        .collect();
+                    assert_eq!(first_hits(segs, &rays, dir), scan, "seed {seed} dir {dir}");
+                }
+            }
+            // Random vertical chords against the horizontal edges and random cuts.
+            let mut rows = hor.clone();
+            rows.extend((0..40).map(|_| {
+                let (y, a, b) = (next(120), next(800), next(800));
+                (y, a.min(b), a.max(b))
+            }));
+            let chords: Vec<Seg> = (0..60)
+                .map(|_| {
+                    let (x, a, b) = (next(800), next(120), next(120));
+                    (x, a.min(b), a.max(b))
+                })
+                .collect();
+            let start: BTreeSet<(i64, i64)> = pts.iter().copied().collect();
+            let mut scan = start.clone();
+            for &(x, y0, y1) in &chords {
+                for &(y, x0, x1) in &rows {
+                    if y0 <= y && y <= y1 && x0 <= x && x <= x1 {
+                        scan.insert((x, y));
+                    }
+                }
+            }
+            let swept = crossings(start.clone(), &chords, &rows, usize::MAX);
+            assert_eq!(swept.as_ref(), Some(&scan), "seed {seed}");
+            if scan.len() > start.len() {
+                assert_eq!(crossings(start, &chords, &rows, scan.len() - 1), None);
+            }
         }
     }
 
