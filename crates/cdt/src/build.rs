@@ -101,6 +101,33 @@ fn prepare(
     // was quadratic in exact arithmetic (seconds at 10,000 points). Rounding is monotone and
     // the box is widened, so no point on a segment is dropped.
     let fpts: Vec<(f64, f64)> = points.iter().map(Point::to_f64).collect();
+    // The points in x order and in y order: each segment tests only the points of the
+    // narrower of its two coordinate ranges (a scan of all points per segment was 10-15% of
+    // solving an orthogonal polygon of 10,000 vertices for one step). Points with an
+    // approximation that is not finite are tested by every segment.
+    let finite: Vec<usize> = (0..n)
+        .filter(|&w| fpts[w].0.is_finite() && fpts[w].1.is_finite())
+        .collect();
+    let wild: Vec<usize> = (0..n)
+        .filter(|&w| !(fpts[w].0.is_finite() && fpts[w].1.is_finite()))
+        .collect();
+    let sorted_by = |key: fn((f64, f64)) -> f64| -> (Vec<usize>, Vec<f64>) {
+        let mut ids = finite.clone();
+        ids.sort_by(|&u, &w| key(fpts[u]).total_cmp(&key(fpts[w])));
+        let keys = ids.iter().map(|&w| key(fpts[w])).collect();
+        (ids, keys)
+    };
+    let by_x = sorted_by(|p| p.0);
+    let by_y = sorted_by(|p| p.1);
+    // The finite points with key in lo..=hi, or `None` if the range is not comparable.
+    fn within(sorted: &(Vec<usize>, Vec<f64>), lo: f64, hi: f64) -> Option<&[usize]> {
+        if lo.is_nan() || hi.is_nan() {
+            return None;
+        }
+        let from = sorted.1.partition_point(|&k| k < lo);
+        let to = sorted.1.partition_point(|&k| k <= hi).max(from);
+        Some(&sorted.0[from..to])
+    }
     for &(a, b, is_b) in &segs {
         let (fa, fb) = (fpts[a], fpts[b]);
         let slack = 1e-9 * (fa.0.abs() + fa.1.abs() + fb.0.abs() + fb.1.abs() + 1.0);
@@ -111,7 +138,16 @@ fn prepare(
         };
         let (x0, x1) = (fa.0.min(fb.0) - slack, fa.0.max(fb.0) + slack);
         let (y0, y1) = (fa.1.min(fb.1) - slack, fa.1.max(fb.1) + slack);
-        let mut on: Vec<usize> = (0..n)
+        let candidates = match (within(&by_x, x0, x1), within(&by_y, y0, y1)) {
+            (Some(cx), Some(cy)) => {
+                let mut c = if cx.len() <= cy.len() { cx } else { cy }.to_vec();
+                c.extend_from_slice(&wild);
+                c
+            }
+            _ => (0..n).collect(),
+        };
+        let mut on: Vec<usize> = candidates
+            .into_iter()
             .filter(|&w| {
                 let (x, y) = fpts[w];
                 w != a

@@ -2,6 +2,7 @@ use super::*;
 use nonobtuse_exact::{BigInt, BigRational};
 use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
+use std::collections::BTreeSet;
 
 fn p(x: i64, y: i64) -> Point {
     Point::from_i64(x, y)
@@ -639,4 +640,70 @@ fn rejects_bad_input() {
         Cdt::new(cross, &[0, 1, 2, 3], &[[0, 2], [1, 3]]),
         Err(CdtError::CrossingSegments { .. })
     ));
+}
+
+/// Input points on a segment split it, whichever way the segment runs (the build tests only
+/// the points in the narrower of a segment's coordinate ranges): the constrained edges are
+/// the consecutive input points on each boundary edge and constraint, found here by a scan.
+#[test]
+fn points_on_segments_split_them() {
+    let mut rng = Pcg64::seed_from_u64(11);
+    let w = 60;
+    for round in 0..20 {
+        let mut at: BTreeSet<(i64, i64)> = BTreeSet::new();
+        let mut pts = vec![
+            p(0, 0),
+            p(w, 0),
+            p(w, w),
+            p(0, w),
+            p(w - 10, 0),
+            p(w - 10, w - 20),
+        ];
+        for q in [
+            (0, 0),
+            (w, 0),
+            (w, w),
+            (0, w),
+            (w - 10, 0),
+            (w - 10, w - 20),
+        ] {
+            at.insert(q);
+        }
+        for _ in 0..40 {
+            let k = 1 + below(&mut rng, (w - 21) as u64) as i64;
+            let q = match below(&mut rng, 5) {
+                0 => (k, 0),
+                1 => (w, k),
+                2 => (k, k),
+                3 => (w - 10, k),
+                _ => (k, 1 + below(&mut rng, (w - 1) as u64) as i64),
+            };
+            if at.insert(q) {
+                pts.push(p(q.0, q.1));
+            }
+        }
+        let boundary = [0, 1, 2, 3];
+        let constraints = [[0, 2], [4, 5]];
+        let cdt = Cdt::new(pts.clone(), &boundary, &constraints).unwrap();
+        let mut expected: Vec<[VertexId; 2]> = Vec::new();
+        let segs = (0..4).map(|k| [boundary[k], boundary[(k + 1) % 4]]);
+        for [a, b] in segs.chain(constraints) {
+            let mut chain: Vec<usize> = (0..pts.len())
+                .filter(|&v| {
+                    nonobtuse_exact::on_segment(&pts[v], &pts[a], &pts[b])
+                        == nonobtuse_exact::SegmentPosition::Interior
+                })
+                .collect();
+            chain.push(a);
+            chain.push(b);
+            chain.sort_by(|&u, &v| pts[u].cmp(&pts[v]));
+            for e in chain.windows(2) {
+                let (u, v) = (e[0] as VertexId, e[1] as VertexId);
+                expected.push([u.min(v), u.max(v)]);
+            }
+        }
+        expected.sort_unstable();
+        expected.dedup();
+        assert_eq!(cdt.constrained_edges(), expected, "round {round}");
+    }
 }
