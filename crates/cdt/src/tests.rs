@@ -331,13 +331,16 @@ fn edges_by_sort(c: &Cdt, constrained: bool) -> Vec<[VertexId; 2]> {
     out
 }
 
+/// The live Steiner vertices of a state and their points.
+type FrozenPoints = Vec<(VertexId, Point)>;
+
 fn random_session(mut cdt: Cdt, seed: u64, steps: usize, bbox: i64) {
     let mut rng = Pcg64::seed_from_u64(seed);
     cdt.check_invariants().unwrap();
     let mut inserted = 0;
     let mut removed = 0;
     // A frozen copy and what the state it was taken from had (see `Cdt::freeze`).
-    let mut frozen: Option<(Frozen, Vec<[VertexId; 2]>, Vec<(VertexId, Point)>)> = None;
+    let mut frozen: Option<(Frozen, Vec<[VertexId; 2]>, FrozenPoints)> = None;
     for step in 0..steps {
         if step % 7 == 0 {
             if let Some((f, edges, steiner)) = &frozen {
