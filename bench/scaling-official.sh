@@ -11,6 +11,9 @@
 # Usage: bench/scaling-official.sh [SECONDS] [SIZES] [SEEDS] [KINDS]
 #   defaults: 20 "250 500 1000 2000" 1 "point-set simple-polygon exterior exterior-20 ortho"
 #   e.g. bench/scaling-official.sh 60 "250 1000 2000 5000 10000" 1 ortho
+#   SECONDS may be a budget per input point, written with a trailing n: 0.04n gives each
+#   instance 0.04 * n CPU seconds (10 s at 250 points, 400 s at 10,000), so that Steiner
+#   points per input point compare at the same budget per point (the quality target).
 # Env: VERIFY_VENV   the official verifier's venv (default ~/.cache/cgshop2025-verify-venv, made
 #                    by ../shared/tools/setup_official_verifier.sh). Without it the instances
 #                    come from the project's gen_instance instead, and the table says so.
@@ -32,6 +35,13 @@ KINDS="${4:-point-set simple-polygon exterior exterior-20 ortho}"
 VENV="${VERIFY_VENV:-$HOME/.cache/cgshop2025-verify-venv}"
 CACHE="${SCALING_CACHE:-$HOME/.cache/nonobtuse-scaling}"
 GEN_TIMEOUT="${GEN_TIMEOUT:-600}"
+# Seconds of CPU for an instance of $1 points: SECONDS, or SECONDS without its n times $1.
+budget_for() {
+  case "$T" in
+    *n) awk -v per="${T%n}" -v n="$1" 'BEGIN { printf "%g", per * n }' ;;
+    *) echo "$T" ;;
+  esac
+}
 if [ -z "${NONOBTUSE:-}" ]; then
   cargo build --release -q -p nonobtuse-cli
   NONOBTUSE=target/release/nonobtuse
@@ -70,12 +80,13 @@ for k in $KINDS; do
         mv "$inst.tmp" "$inst"
       fi
       log="$OUT/$k-$n-$s.log"
+      budget=$(budget_for "$n")
       if [ -n "$TIME_BIN" ]; then
         "$TIME_BIN" -f '%M' -o "$OUT/rss" "$NONOBTUSE" solve "$inst" -o "$OUT/$k-$n-$s.solution.json" \
-          --time "$T" --clock cpu --seed 1 > "$log" 2>&1 || true
+          --time "$budget" --clock cpu --seed 1 > "$log" 2>&1 || true
         rss=$(tail -n 1 "$OUT/rss")
       else
-        "$NONOBTUSE" solve "$inst" -o "$OUT/$k-$n-$s.solution.json" --time "$T" --clock cpu --seed 1 > "$log" 2>&1 || true
+        "$NONOBTUSE" solve "$inst" -o "$OUT/$k-$n-$s.solution.json" --time "$budget" --clock cpu --seed 1 > "$log" 2>&1 || true
         rss=-
       fi
       # The result line: `<uid> OK|OBTUSE ... steiner=K first_non_obtuse=Xs|- time=...`
@@ -92,7 +103,11 @@ for k in $KINDS; do
   done
 done
 echo
-echo "instances: $SOURCE generators, seeds 1..$SEEDS; solve --time $T --clock cpu --seed 1, one thread each"
+case "$T" in
+  *n) SHOWN="${T%n} s per input point" ;;
+  *) SHOWN="$T" ;;
+esac
+echo "instances: $SOURCE generators, seeds 1..$SEEDS; solve --time $SHOWN --clock cpu --seed 1, one thread each"
 echo "first = wall time to the first non-obtuse state (s; '-' = none within the budget, then"
 echo "obtuse = triangles left); cpu = the solver thread's CPU time to it (s); steps = steps to"
 echo "it; ms/step = cpu / steps; steiner/n at the end of the budget; rss = peak resident MB."
