@@ -7,12 +7,13 @@
 //! (prunes, kicks, LEPP) in [`stall`]; candidates come from [`crate::candidates::local`] and
 //! the weights of each attempt from [`Strategy`].
 
+mod best;
 mod greedy;
 mod stall;
 #[cfg(test)]
 mod tests;
 
-use nonobtuse_cdt::{Cdt, CdtError, Frozen, TriId, VertexId};
+use nonobtuse_cdt::{Cdt, CdtError, TriId, VertexId};
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 use rand_core::SeedableRng;
@@ -28,6 +29,7 @@ use crate::rng::Seeded;
 use crate::strategy::{CONSTRUCTION_CANDIDATES, Strategy};
 use crate::warm_start::solution_from_cdt;
 use crate::{Phase, Snapshot};
+use best::{Best, solution_of};
 
 /// Returns to an attempt's best state before a full restart.
 const MAX_RESETS: u32 = 4;
@@ -72,41 +74,6 @@ fn worth_copy(obtuse: usize, copied: usize, n: usize) -> bool {
     (obtuse <= COPY_EVERY_BEST_FROM && n <= COPY_EVERY_BEST_MAX_INPUT)
         || obtuse == 0
         || obtuse.saturating_mul(10) <= copied.saturating_mul(9)
-}
-
-/// The best state so far, frozen: its solution is written only when a caller asks
-/// ([`Engine::best_solution`]). Writing it on every improvement (sorting all edges) was about
-/// a fifth of Phase B's time on states of 10,000 points; a frozen copy is a plain copy of
-/// the triangle slots and the Steiner points.
-#[derive(Clone)]
-struct Best {
-    obtuse: usize,
-    steiner: usize,
-    state: Frozen,
-}
-
-/// The solution of a frozen state of instance `uid`: the same file as
-/// [`solution_from_cdt`] of the state it was frozen from.
-fn solution_of(f: &Frozen, uid: &str) -> Solution {
-    let n = f.num_input();
-    let mut index = vec![usize::MAX; f.max_vertex_id().max(n)];
-    for (i, slot) in index.iter_mut().enumerate().take(n) {
-        *slot = i;
-    }
-    for (k, &(v, _)) in f.steiner().iter().enumerate() {
-        index[v as usize] = n + k;
-    }
-    let edges = f
-        .region_edges()
-        .into_iter()
-        .map(|[a, b]| [index[a as usize], index[b as usize]])
-        .collect();
-    Solution {
-        instance_uid: uid.to_string(),
-        steiner: f.steiner().iter().map(|(_, p)| p.clone()).collect(),
-        edges,
-        meta: serde_json::Map::new(),
-    }
 }
 
 /// The search state and its bookkeeping.
