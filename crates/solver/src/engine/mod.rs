@@ -7,6 +7,7 @@
 //! (prunes, kicks, LEPP) in [`stall`]; candidates come from [`crate::candidates::local`] and
 //! the weights of each attempt from [`Strategy`].
 
+mod best;
 mod greedy;
 mod stall;
 #[cfg(test)]
@@ -28,6 +29,7 @@ use crate::rng::Seeded;
 use crate::strategy::{CONSTRUCTION_CANDIDATES, Strategy};
 use crate::warm_start::solution_from_cdt;
 use crate::{Phase, Snapshot};
+use best::{Best, solution_of};
 
 /// Returns to an attempt's best state before a full restart.
 const MAX_RESETS: u32 = 4;
@@ -72,13 +74,6 @@ fn worth_copy(obtuse: usize, copied: usize, n: usize) -> bool {
     (obtuse <= COPY_EVERY_BEST_FROM && n <= COPY_EVERY_BEST_MAX_INPUT)
         || obtuse == 0
         || obtuse.saturating_mul(10) <= copied.saturating_mul(9)
-}
-
-#[derive(Clone)]
-struct Best {
-    obtuse: usize,
-    steiner: usize,
-    solution: Solution,
 }
 
 /// The search state and its bookkeeping.
@@ -271,7 +266,7 @@ impl Engine {
     pub fn best_solution(&self) -> Option<Solution> {
         let now = (self.cdt.obtuse_count(), self.cdt.steiner_count());
         match &self.best {
-            Some(b) if (b.obtuse, b.steiner) <= now => Some(b.solution.clone()),
+            Some(b) if (b.obtuse, b.steiner) <= now => Some(solution_of(&b.state, &self.uid)),
             _ => Some(solution_from_cdt(&self.cdt, &self.uid)),
         }
     }
@@ -297,11 +292,10 @@ impl Engine {
             }
         };
         if better {
-            let solution = solution_from_cdt(&self.cdt, &self.uid);
             self.best = Some(Best {
                 obtuse,
                 steiner,
-                solution,
+                state: self.cdt.freeze(),
             });
         }
     }
