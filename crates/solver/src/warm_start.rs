@@ -1,7 +1,7 @@
 //! Owns the conversions between a solution file and the search state: the CDT of a given
 //! solution's Steiner points (warm starts) and a state written out as a solution.
 
-use nonobtuse_cdt::{Cdt, Location};
+use nonobtuse_cdt::{Cdt, Location, VertexId};
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 
@@ -67,23 +67,44 @@ pub fn cdt_from_solution(instance: &Instance, solution: &Solution) -> Result<Cdt
 /// The state as a solution of instance `uid` (Steiner points in ascending vertex id order,
 /// edges of all region triangles).
 pub fn solution_from_cdt(cdt: &Cdt, uid: &str) -> Solution {
-    let n = cdt.num_input();
     let steiner = cdt.steiner_vertices();
-    let mut index = vec![usize::MAX; cdt.max_vertex_id().max(n)];
+    solution_of_parts(
+        cdt.num_input(),
+        cdt.max_vertex_id(),
+        steiner.iter().map(|&v| (v, cdt.point(v))),
+        cdt.region_edges(),
+        uid,
+    )
+}
+
+/// A solution from a state's parts: its input count, vertex id range, live Steiner vertices
+/// (ascending ids, with their points) and region edges (vertex ids). Vertex ids become file
+/// indices: input points keep theirs, Steiner points follow in id order. Shared by
+/// [`solution_from_cdt`] and the engine's frozen best, so both write the same file.
+pub(crate) fn solution_of_parts<'a>(
+    num_input: usize,
+    max_vertex_id: usize,
+    steiner: impl Iterator<Item = (VertexId, &'a Point)>,
+    region_edges: Vec<[VertexId; 2]>,
+    uid: &str,
+) -> Solution {
+    let n = num_input;
+    let mut index = vec![usize::MAX; max_vertex_id.max(n)];
     for (i, slot) in index.iter_mut().enumerate().take(n) {
         *slot = i;
     }
-    for (k, &v) in steiner.iter().enumerate() {
+    let mut points = Vec::new();
+    for (k, (v, p)) in steiner.enumerate() {
         index[v as usize] = n + k;
+        points.push(p.clone());
     }
-    let edges = cdt
-        .region_edges()
+    let edges = region_edges
         .into_iter()
         .map(|[a, b]| [index[a as usize], index[b as usize]])
         .collect();
     Solution {
         instance_uid: uid.to_string(),
-        steiner: steiner.iter().map(|&v| cdt.point(v).clone()).collect(),
+        steiner: points,
         edges,
         meta: serde_json::Map::new(),
     }

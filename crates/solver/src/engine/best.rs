@@ -18,23 +18,11 @@ pub(super) struct Best {
 /// The solution of a frozen state of instance `uid`: the same file as
 /// [`solution_from_cdt`](crate::warm_start::solution_from_cdt) of the state it was frozen from.
 pub(super) fn solution_of(f: &Frozen, uid: &str) -> Solution {
-    let n = f.num_input();
-    let mut index = vec![usize::MAX; f.max_vertex_id().max(n)];
-    for (i, slot) in index.iter_mut().enumerate().take(n) {
-        *slot = i;
-    }
-    for (k, &(v, _)) in f.steiner().iter().enumerate() {
-        index[v as usize] = n + k;
-    }
-    let edges = f
-        .region_edges()
-        .into_iter()
-        .map(|[a, b]| [index[a as usize], index[b as usize]])
-        .collect();
-    Solution {
-        instance_uid: uid.to_string(),
-        steiner: f.steiner().iter().map(|(_, p)| p.clone()).collect(),
-        edges,
-        meta: serde_json::Map::new(),
-    }
+    crate::warm_start::solution_of_parts(
+        f.num_input(),
+        f.max_vertex_id(),
+        f.steiner().iter().map(|(v, p)| (*v, p)),
+        f.region_edges(),
+        uid,
+    )
 }
