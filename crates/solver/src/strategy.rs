@@ -40,6 +40,7 @@ pub(crate) const CONSTRUCTION_CANDIDATES: LocalEffort = LocalEffort {
     segment: SegmentEffort { screen_feet: false },
     exact_circumcentre: true,
     grid: true,
+    axis_pairs: 0,
 };
 
 /// Phase B (repairs after a removal): cheaper candidates, each dropped in floating point
@@ -63,7 +64,15 @@ pub(crate) const REPAIR_CANDIDATES: LocalEffort = LocalEffort {
     segment: SegmentEffort { screen_feet: true },
     exact_circumcentre: false,
     grid: false,
+    axis_pairs: REPAIR_AXIS_PAIRS,
 };
+
+/// Axis projections per obtuse triangle in repairs (see `candidates::axis`).
+pub(crate) const REPAIR_AXIS_PAIRS: usize = 2;
+
+/// Axis projections over a hole's vertices tried per hole re-solve and relocation, after the
+/// hole's other candidates.
+pub(crate) const HOLE_AXIS_TRIALS: usize = 16;
 
 /// Hole re-solves (Phase B): fan centres of a whole hole part, as in repairs but from the 24
 /// best arrangement vertices (a hole has many more).

@@ -1,7 +1,8 @@
 //! Owns the candidates that fix one obtuse triangle: one generator, [`candidates`], for both
 //! phases. It proposes the altitude foot of the obtuse vertex, points on the long edge when
 //! it is a constrained segment, fan centres of the triangle with its neighbours, feet on the
-//! other constrained edges, a grid point on axis-parallel inputs, the circumcentre, the
+//! other constrained edges, a grid point on axis-parallel inputs, axis projections of its
+//! neighbourhood (when the effort asks for them), the circumcentre, the
 //! midpoint of the long edge and the centroid, in that order. A [`LocalEffort`] (the values
 //! per phase are written once in [`crate::strategy`]) says how each kind is built and
 //! screened; the two phases' values differ because each was tuned with its own phase, and
@@ -10,6 +11,7 @@
 use nonobtuse_cdt::{Cdt, TriId, VertexId};
 use nonobtuse_exact::Point;
 
+use super::axis;
 use super::center::{CentreEffort, center_candidates};
 use super::hole::boundary_cycle;
 use super::segment::{SegmentEffort, segment_candidates};
@@ -42,6 +44,9 @@ pub(crate) struct LocalEffort {
     pub exact_circumcentre: bool,
     /// Propose the grid point when the input is axis-parallel.
     pub grid: bool,
+    /// At most this many axis projections `(u.x, v.y)` over the triangle and its
+    /// neighbours' far vertices, inside its own circumdisk ([`super::axis`]); 0: none.
+    pub axis_pairs: usize,
 }
 
 /// The polygons around an obtuse triangle `t` whose fan centres are proposed (when its long
@@ -213,6 +218,18 @@ pub(crate) fn candidates(
         && ok(g.to_f64())
     {
         out.push(g);
+    }
+    // 5b. Axis projections of the neighbourhood (exact right angles on its lines).
+    if effort.axis_pairs > 0 {
+        let verts = axis::triangle_neighbourhood(cdt, t);
+        let own_disks: Vec<Disk> = own.into_iter().collect();
+        out.extend(axis::axis_candidates(
+            cdt,
+            &verts,
+            &disks,
+            &own_disks,
+            effort.axis_pairs,
+        ));
     }
     // 6. Circumcentre, midpoint of the long edge, centroid.
     out.extend(circumcentre());

@@ -11,8 +11,11 @@
 //!   conditions);
 //! - [`segment`]: points on a constrained segment from which a fan over a chain is
 //!   non-obtuse;
-//! - [`hole`]: single points that re-solve a hole left by removed Steiner points.
+//! - [`hole`]: single points that re-solve a hole left by removed Steiner points;
+//! - [`axis`]: axis projections `(u.x, v.y)` of nearby vertex pairs (exact right angles that
+//!   continue axis-parallel lines of points).
 
+pub(crate) mod axis;
 pub(crate) mod center;
 pub(crate) mod global;
 pub(crate) mod hole;

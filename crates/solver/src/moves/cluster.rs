@@ -5,7 +5,8 @@ use nonobtuse_cdt::{Cdt, TriId, VertexId};
 use nonobtuse_exact::Point;
 
 use super::{Improver, MAX_CLUSTER, MAX_HOLE_TRIALS, PLATEAU_P, insert_hint, touched_since};
-use crate::candidates::{hole::hole_candidates, tidy};
+use crate::candidates::{axis, hole::hole_candidates, tidy};
+use crate::strategy::HOLE_AXIS_TRIALS;
 use crate::rng::Seeded;
 use crate::screen::obtuse_disks;
 
@@ -90,6 +91,14 @@ impl Improver {
             .collect();
         let disks = obtuse_disks(cdt);
         let mut cands = hole_candidates(cdt, &hole, &disks);
+        let verts = axis::hole_vertices(cdt, &hole);
+        cands.extend(axis::axis_candidates(
+            cdt,
+            &verts,
+            &disks,
+            &[],
+            HOLE_AXIS_TRIALS,
+        ));
         // Keep coordinates small: no candidate more complicated than the old point (or 64
         // bits).
         let cap = old.bit_size().max(64);

@@ -8,14 +8,15 @@
 //! - **merge** (2 → 1) and **triple** (3 → 2): delete adjacent Steiner points, then re-solve
 //!   the hole: single points from the exact polygon-centre conditions over the hole's boundary
 //!   polygon (and over each part of it cut by a constraint), simple points on the hole's
-//!   constrained edges, and the local candidates of the obtuse triangles left;
+//!   constrained edges, the local candidates of the obtuse triangles left, and last the axis
+//!   projections `(u.x, v.y)` of the hole's vertex pairs ([`crate::candidates::axis`]);
 //! - **cluster** (Gwamegi's destroy-and-repair, second place, `slothetic/CG2025`): delete
 //!   every Steiner point within `r = sqrt(U·w)·d` of a random seed point (d = distance to its nearest Steiner
 //!   neighbour), then repair with at most k − 1 insertions (greedy while more than two are
 //!   left, then the small search below); `w` starts at 2, grows by 1 after a full round of
 //!   failures and is reset to 2 after a success;
-//! - **relocate** (plateau): move one point to another exact fan centre of its hole that
-//!   keeps the state non-obtuse.
+//! - **relocate** (plateau): move one point to another exact fan centre of its hole (or an
+//!   axis projection of the hole's vertices) that keeps the state non-obtuse.
 //!
 //! The first unit of work queues a sweep: every removal, every merge of adjacent points and
 //! some triples. After every accepted move the changed neighbourhood is queued again (local

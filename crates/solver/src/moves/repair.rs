@@ -9,11 +9,11 @@ use super::{
     BRANCHES_LAST, HOLE_LOCAL_TARGETS, Improver, MAX_HOLE_TRIALS, MAX_REPAIR_TRIALS,
     REPAIR_TARGETS, insert_hint, touched_since,
 };
-use crate::candidates::{hole::hole_candidates, local, tidy};
+use crate::candidates::{axis, hole::hole_candidates, local, tidy};
 use crate::cost::{non_superseded_count, superseded, trial_cost};
 use crate::rng::Seeded;
 use crate::screen::{Disk, disks_meet, in_all_disks, obtuse_disks, two_cover};
-use crate::strategy::REPAIR_CANDIDATES;
+use crate::strategy::{HOLE_AXIS_TRIALS, REPAIR_CANDIDATES};
 
 impl Improver {
     /// Removes the points `vs` and re-solves with at most `budget` insertions; keeps the
@@ -68,10 +68,22 @@ impl Improver {
         let mut scored: Vec<(f64, u64, usize)> = Vec::new();
         let mut seen: Vec<Point> = Vec::new();
         // Stage 0: one point for the whole hole; stage 1: local candidates of a few obtuse
-        // triangles (only generated when stage 0 did not succeed).
-        for stage in 0..2 {
+        // triangles; stage 2: axis projections over the hole's vertices (each stage only
+        // generated when the earlier ones did not succeed; stage 2 has its own trials).
+        for stage in 0..3 {
+            let cap = if stage == 2 {
+                MAX_HOLE_TRIALS + HOLE_AXIS_TRIALS
+            } else {
+                MAX_HOLE_TRIALS
+            };
             let cands = if stage == 0 {
                 tidy(hole_candidates(cdt, &hole, need))
+            } else if stage == 2 {
+                if seen.len() >= cap {
+                    break;
+                }
+                let verts = axis::hole_vertices(cdt, &hole);
+                axis::axis_candidates(cdt, &verts, need, &disks, HOLE_AXIS_TRIALS)
             } else {
                 let mut c = Vec::new();
                 for t in cdt.obtuse_triangles().into_iter().take(HOLE_LOCAL_TARGETS) {
@@ -87,7 +99,7 @@ impl Improver {
                 tidy(c)
             };
             for p in cands {
-                if seen.len() >= MAX_HOLE_TRIALS {
+                if seen.len() >= cap {
                     break;
                 }
                 if seen.contains(&p) || (budget == 1 && !in_all_disks(&p, &disks)) {
