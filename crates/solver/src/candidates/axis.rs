@@ -13,13 +13,16 @@ use nonobtuse_exact::Point;
 
 use crate::screen::{Disk, in_all_f};
 
-/// Axis projections `(u.x, v.y)` over ordered pairs of distinct `verts`, each in every disk
+/// Axis projections `(u.x, v.y)` over ordered pairs of distinct `verts` where `u` lies on a
+/// vertical line of points or `v` on a horizontal one (a Delaunay neighbour with the same x,
+/// resp. y), each in every disk
 /// of `need` and strictly inside at least one disk of `any` (a point outside every circumdisk
 /// of the triangles it should destroy leaves them as they are; empty `any`: no such filter).
 /// Pairs sharing a coordinate are skipped (the projection would be `u` or `v`). The screens
 /// are in floating point with the slack of [`in_all_f`] (they only drop proposals); the
 /// result is ranked by how many disks of `any` contain it (more first), then by the pair
-/// order, and holds at most `max` exact points, without duplicates.
+/// order, and holds at most `max` exact points, without duplicates and none of them one of
+/// `verts`.
 pub(crate) fn axis_candidates(
     cdt: &Cdt,
     verts: &[VertexId],
@@ -31,10 +34,13 @@ pub(crate) fn axis_candidates(
     vs.sort_unstable();
     vs.dedup();
     let fs: Vec<(f64, f64)> = vs.iter().map(|&v| cdt.point(v).to_f64()).collect();
+    let lines: Vec<[bool; 2]> = vs.iter().map(|&v| axis_lines(cdt, v)).collect();
     let mut scored: Vec<(usize, usize, usize)> = Vec::new();
     for (i, &(ux, _)) in fs.iter().enumerate() {
         for (j, &(_, vy)) in fs.iter().enumerate() {
-            if i == j {
+            // Only projections that continue a line of points: u on a vertical one or v on
+            // a horizontal one (elsewhere a right angle is as easy to get from a foot).
+            if i == j || !(lines[i][0] || lines[j][1]) {
                 continue;
             }
             let p = (ux, vy);
@@ -62,8 +68,29 @@ pub(crate) fn axis_candidates(
             continue;
         }
         let p = Point::new(u.x().clone(), v.y().clone());
-        if !out.contains(&p) {
+        // A corner of the box may be a third vertex of the set (one more failed insertion).
+        if !out.contains(&p) && vs.iter().all(|&w| cdt.point(w) != &p) {
             out.push(p);
+        }
+    }
+    out
+}
+
+/// Whether `v` has a neighbour straight above or below it (`[0]`: a vertical line of
+/// points through `v`) and one straight left or right of it (`[1]`).
+fn axis_lines(cdt: &Cdt, v: VertexId) -> [bool; 2] {
+    let p = cdt.point(v);
+    let pf = p.to_f64();
+    let mut out = [false; 2];
+    for u in cdt.vertex_neighbors(v) {
+        let q = cdt.point(u);
+        let qf = q.to_f64();
+        // Equal rationals have equal float images: the float test only filters.
+        if !out[0] && qf.0 == pf.0 && q.x() == p.x() {
+            out[0] = true;
+        }
+        if !out[1] && qf.1 == pf.1 && q.y() == p.y() {
+            out[1] = true;
         }
     }
     out
@@ -119,7 +146,9 @@ mod tests {
     #[test]
     fn projections_make_exact_right_angles_and_share_coordinates() {
         let cdt = columns();
-        let verts: Vec<VertexId> = (0..cdt.max_vertex_id() as VertexId).filter(|&v| cdt.is_vertex(v)).collect();
+        let verts: Vec<VertexId> = (0..cdt.max_vertex_id() as VertexId)
+            .filter(|&v| cdt.is_vertex(v))
+            .collect();
         let cands = axis_candidates(&cdt, &verts, &[], &[], usize::MAX);
         assert!(!cands.is_empty());
         for p in &cands {
@@ -148,7 +177,9 @@ mod tests {
         let cdt = columns();
         let disks = obtuse_disks(&cdt);
         assert!(!disks.is_empty());
-        let verts: Vec<VertexId> = (0..cdt.max_vertex_id() as VertexId).filter(|&v| cdt.is_vertex(v)).collect();
+        let verts: Vec<VertexId> = (0..cdt.max_vertex_id() as VertexId)
+            .filter(|&v| cdt.is_vertex(v))
+            .collect();
         let all = axis_candidates(&cdt, &verts, &[], &[], usize::MAX);
         let any = axis_candidates(&cdt, &verts, &[], &disks, usize::MAX);
         let need = axis_candidates(&cdt, &verts, &disks, &[], usize::MAX);
@@ -162,6 +193,20 @@ mod tests {
             );
         }
         assert!(axis_candidates(&cdt, &verts, &[], &disks, 2).len() <= 2);
+    }
+
+    #[test]
+    fn no_projections_without_axis_parallel_lines() {
+        // No two vertices share a coordinate: nothing continues a line.
+        let pts = vec![
+            Point::from_i64(0, 0),
+            Point::from_i64(20, 1),
+            Point::from_i64(7, 19),
+            Point::from_i64(9, 7),
+        ];
+        let cdt = Cdt::new(pts, &[0, 1, 2], &[]).unwrap();
+        let verts: Vec<VertexId> = (0..4).collect();
+        assert!(axis_candidates(&cdt, &verts, &[], &[], usize::MAX).is_empty());
     }
 
     #[test]

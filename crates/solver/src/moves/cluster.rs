@@ -6,9 +6,9 @@ use nonobtuse_exact::Point;
 
 use super::{Improver, MAX_CLUSTER, MAX_HOLE_TRIALS, PLATEAU_P, insert_hint, touched_since};
 use crate::candidates::{axis, hole::hole_candidates, tidy};
-use crate::strategy::HOLE_AXIS_TRIALS;
 use crate::rng::Seeded;
 use crate::screen::obtuse_disks;
+use crate::strategy::HOLE_AXIS_TRIALS;
 
 impl Improver {
     /// Gwamegi's cluster destroy-and-repair.
