@@ -810,7 +810,9 @@ describe('nonobtuse web app', () => {
       await p.click('#start');
       await p.waitForSelector(`#instances li[data-uid="${inst.instance_uid}"][data-status="verified"]`, { timeout: 180_000 });
       await p.waitForSelector('#verdict[data-state="verified"]');
-      // Zoomed in on the solved mesh: the view still draws after the run.
+      // Zoomed in on the solved mesh: the view still draws after the run (the pointer went to
+      // the Start button; a wheel there would scroll the panel).
+      await p.mouse.move(cx, cy);
       n = await frames();
       await p.mouse.wheel(0, -480);
       await redrawn(n);
