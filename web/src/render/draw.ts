@@ -158,6 +158,14 @@ export class ScreenBuffer {
   }
 }
 
+/** Over LARGE_MESH_TRIANGLES triangles or as many points: drawn with less detail, from a cached
+ * frame while the camera moves (painter.ts), and solver snapshots capped. */
+export function isLarge(scene: Scene | undefined): boolean {
+  const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
+  const points = (scene?.mesh?.positions.length ?? scene?.points.length ?? 0) / 2;
+  return triangles > LARGE_MESH_TRIANGLES || points > LARGE_MESH_TRIANGLES;
+}
+
 /** The hovered triangle (world coordinates, 6 numbers), on a context set to CSS pixels. */
 export function drawHighlight(ctx: Ctx2D, view: View, highlight: Highlight, colors: Palette): void {
   if (!highlight || highlight.length < 6) return;
@@ -205,7 +213,7 @@ export function drawScene(
   // Large meshes: segments wholly off screen or shorter than a fifth of a pixel are skipped, and
   // segments get butt caps (round caps cost as much as the lines; at this density the look of
   // joined outlines they give is lost anyway). Zoomed in, only what is visible is stroked.
-  const large = (mesh?.triangles?.length ?? 0) / 3 > LARGE_MESH_TRIANGLES || pos.length / 2 > LARGE_MESH_TRIANGLES;
+  const large = isLarge(scene);
   const [W, H] = [view.width, view.height];
   const visible = (x0: number, y0: number, x1: number, y1: number): boolean =>
     !((x0 < -2 && x1 < -2) || (x0 > W + 2 && x1 > W + 2) || (y0 < -2 && y1 < -2) || (y0 > H + 2 && y1 > H + 2));

@@ -19,8 +19,9 @@ import {
   type View,
   drawHighlight,
   drawScene,
+  isLarge,
 } from './draw';
-import { LARGE_MESH_FPS, LARGE_MESH_TRIANGLES } from './messages';
+import { LARGE_MESH_FPS } from './messages';
 
 type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
 
@@ -57,11 +58,6 @@ export function cacheTransform(from: View, to: View): [k: number, tx: number, ty
   return [k, tx * to.dpr, ty * to.dpr];
 }
 
-export function isLarge(scene: Scene | undefined): boolean {
-  const triangles = (scene?.mesh?.triangles?.length ?? 0) / 3;
-  const points = (scene?.mesh?.positions.length ?? scene?.points.length ?? 0) / 2;
-  return triangles > LARGE_MESH_TRIANGLES || points > LARGE_MESH_TRIANGLES;
-}
 
 export class Painter {
   private view: View = { cx: 0, cy: 0, scale: 1, width: 1, height: 1, dpr: 1 };
