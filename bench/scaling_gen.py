@@ -1,7 +1,8 @@
 """Scaling instances from the official CG:SHOP 2025 generators (cgshop2025-pyutils 0.0.11).
 
-Usage: python scaling_gen.py KIND N SEED OUT.instance.json   (run with the verifier venv's python)
+Usage: python scaling_gen.py KIND N SEED OUT.instance.json [TOUR]   (the verifier venv's python)
 KIND: point-set | simple-polygon | exterior | exterior-20 | ortho
+TOUR (polygon types): scan | local | auto (default: scan up to 2,000 points, local above)
 
 Draws go through Python's `random`, seeded with SEED, so a (KIND, N, SEED) always gives the
 same file. The generators are called as they are, with two of their helpers swapped for
@@ -12,8 +13,13 @@ simple polygon take about a minute, 10,000 would take hours):
   instead of a scan over all earlier points. The official spacing (200 in a 10,000 square) fits
   only about 1,700 points, so above 1,000 points the spacing shrinks as 200 * sqrt(1000 / N):
   the same density as at N = 1,000.
-- `_connect_via_tsp` is the same 2-opt (the same scan order, the same swap test: closed
-  segments that meet, else the shorter pair of float lengths) with the inner loop vectorised.
+- `_connect_via_tsp` is, with TOUR scan, the same 2-opt (the same scan order, the same swap
+  test: closed segments that meet, else the shorter pair of float lengths) with the inner loop
+  vectorised. It starts from the drawn order and still does not finish at 10,000 points
+  (hours), so above 2,000 points (TOUR auto) or with TOUR local it is `scaling_tour.py`'s 2-opt
+  local optimum of the same points by a method that scales (Hilbert-curve start, candidate
+  lists, a full pass, and an exact check that the polygon is simple): another tour of the same
+  kind, not the scan's tour.
 Up to 1,000 points both give byte-identical instances to the unpatched generators. The
 orthogonal generator is used unpatched (about 20 s at 2,000 vertices, quadratic).
 "-exterior-20" is `SimplePolygonWithExterior()(n, edge_del_prob=0.2)`. That generator leaves
@@ -29,6 +35,11 @@ import sys
 import numpy as np
 from cgshop2025_pyutils.generators import orthogonal, point_set, simple_polygons
 from cgshop2025_pyutils.geometry import Point
+
+from scaling_tour import connect_two_opt
+
+# Above this many points the scan's tour (from the drawn order) takes too long: see the docstring.
+SCAN_MAX_POINTS = 2000
 
 
 def fast_random_points(num_points, min_dist=1.0):
@@ -103,9 +114,19 @@ def _need_to_be_swapped(p1, p2, p3, p4):
     return np.where(closing, closing_hit, meet | longer)
 
 
-def fast_connect_via_tsp(points):
+def _integer_xy(points):
     xy = np.array([[round(float(p.x())), round(float(p.y()))] for p in points], dtype=np.int64)
     assert all(Point(int(x), int(y)) == p for (x, y), p in zip(xy, points))
+    return xy
+
+
+def local_connect_via_tsp(points):
+    xy = _integer_xy(points)
+    return [Point(int(xy[i, 0]), int(xy[i, 1])) for i in connect_two_opt(xy)]
+
+
+def fast_connect_via_tsp(points):
+    xy = _integer_xy(points)
     pts = np.vstack([xy, xy[:1]])
     m = len(pts)
     swaps = True
@@ -136,12 +157,19 @@ def with_constraint_count(**fields):
 
 
 def main():
-    if len(sys.argv) != 5:
+    if len(sys.argv) not in (5, 6):
         sys.exit(__doc__.split("\n\n")[1])
     kind, n, seed, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+    tour = sys.argv[5] if len(sys.argv) == 6 else "auto"
+    if tour == "auto":
+        tour = "scan" if n <= SCAN_MAX_POINTS else "local"
+    if tour not in ("scan", "local"):
+        sys.exit(f"unknown tour {tour!r}: scan, local, auto")
     for mod in (point_set, simple_polygons):
         mod._n_random_points = fast_random_points
-    simple_polygons._connect_via_tsp = fast_connect_via_tsp
+    simple_polygons._connect_via_tsp = (
+        fast_connect_via_tsp if tour == "scan" else local_connect_via_tsp
+    )
     simple_polygons.Cgshop2025Instance = with_constraint_count
     random.seed(seed)
     if kind == "point-set":
