@@ -272,10 +272,8 @@ def connect_two_opt(xy):
         bad = bad_pairs(tour)
         if not bad:
             break
-        touched = []
-        i, j = bad[0]  # one at a time: a reversal renumbers the positions of the others
-        touched += _fix(tour, i, j)
-        active = touched
+        # One at a time: a reversal renumbers the positions of the others.
+        active = _fix(tour, *bad[0])
     else:
         raise RuntimeError("2-opt tour still has meeting edges after 100 rounds")
     start = int(tour.pos[0])
