@@ -147,26 +147,29 @@ def _two_opt_full_pass(tour):
     n = tour.n
     xy = tour.xy.astype(np.float64)
     moves = 0
+    stale = True
     for i in range(n - 2):
         while True:
-            t = tour.t
-            p = xy[t]
-            q = np.roll(p, -1, axis=0)
+            if stale:  # the points in tour order, their successors and the edge lengths
+                p = xy[tour.t]
+                q = np.roll(p, -1, axis=0)
+                edge = np.hypot(*(p - q).T)
+                stale = False
             js = np.arange(i + 2, n if i > 0 else n - 1)
             if len(js) == 0:
                 break
-            lij = np.hypot(*(p[i] - p[i + 1]))
             gain = (
-                lij
-                + np.hypot(*(p[js] - q[js]).T)
+                edge[i]
+                + edge[js]
                 - np.hypot(*(p[i] - p[js]).T)
-                - np.hypot(*(p[i + 1] - q[js]).T)
+                - np.hypot(*(q[i] - q[js]).T)
             )
             best = int(np.argmax(gain))
             if gain[best] <= EPS:
                 break
             tour.move(i, int(js[best]))
             moves += 1
+            stale = True
     return moves
 
 
