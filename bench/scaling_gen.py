@@ -18,11 +18,11 @@ simple polygon take about a minute, 10,000 would take hours):
   vectorised. It starts from the drawn order and still does not finish at 10,000 points
   (hours), so above 2,000 points (TOUR auto) or with TOUR local it is `scaling_tour.py`'s 2-opt
   local optimum of the same points by a method that scales (Hilbert-curve start, candidate
-  lists, a full pass, and an exact check that the polygon is simple): another tour of the same
+  lists, full passes, and an exact check that the polygon is simple): another tour of the same
   kind, not the scan's tour (0.6% longer at 1,000 points, 0.1% at 2,000; README).
 Up to 1,000 points the patched generators (TOUR scan) give byte-identical instances to the
-unpatched ones. The
-orthogonal generator is used unpatched (about 20 s at 2,000 vertices, quadratic).
+unpatched ones. The orthogonal generator is used unpatched (about 20 s at 2,000 vertices,
+quadratic).
 "-exterior-20" is `SimplePolygonWithExterior()(n, edge_del_prob=0.2)`. That generator leaves
 `num_constraints` unset (its instances then fail their own validation), so it is set to the
 number of constraints here.
