@@ -64,6 +64,15 @@ const COPY_EVERY_BEST_MAX_INPUT: usize = 500;
 /// unchanged.
 const LARGE_INPUT: usize = 500;
 
+/// Smaller axis-parallel polygons without constraints start with the greedy construction
+/// (slightly better on the challenge's orthogonal instances: 341 against 343 at 20 s) and
+/// switch to the rectangle construction after this many construction steps per input point
+/// without a non-obtuse state. The greedy construction usually gets there within 0.7 steps
+/// per point, but on some of the official generator's 250-vertex polygons it took 1.3-5.3
+/// (9 s on one); the rectangle construction is immediate and about as good after Phase B
+/// (3,060 against 3,061 Steiner points on 39 such polygons at 5 s).
+const RECT_FALLBACK_STEPS_PER_POINT: u64 = 1;
+
 /// Random draws from the obtuse set per target on large inputs (enough to meet the rarer
 /// kinds: triangles facing a constrained edge, non-superseded ones).
 const TARGET_DRAWS_PER_TARGET: usize = 8;
@@ -129,9 +138,12 @@ pub struct Engine {
     /// On large inputs, the obtuse triangles at the last inserted point when its move fixed
     /// nothing (see `greedy_move`): the next step's first targets (see [`Engine::targets`]).
     follow: Vec<TriId>,
-    /// A large axis-parallel input whose first construction step is the rectangle
-    /// construction (see [`Engine::use_rectangles`]); taken by that step.
+    /// An axis-parallel input without constraints, for the rectangle construction (see
+    /// [`Engine::use_rectangles`]): taken by the first construction step on large inputs, on
+    /// others by the step after `rect_after` without a non-obtuse state.
     rect_input: Option<Instance>,
+    /// Construction steps after which `rect_input` is used.
+    rect_after: u64,
     /// Construction steps are prune passes over the rectangle construction's points.
     thin: bool,
 }
@@ -195,11 +207,13 @@ impl Engine {
             prune_all: true,
             follow: Vec::new(),
             thin: false,
-            rect_input: (!warm
-                && n as usize > LARGE_INPUT
-                && instance.constraints.is_empty()
-                && is_axis_parallel(instance))
-            .then(|| instance.clone()),
+            rect_input: (!warm && instance.constraints.is_empty() && is_axis_parallel(instance))
+                .then(|| instance.clone()),
+            rect_after: if n as usize > LARGE_INPUT {
+                0
+            } else {
+                RECT_FALLBACK_STEPS_PER_POINT * n
+            },
         };
         e.record_best();
         if e.cdt.obtuse_count() == 0 {
@@ -423,7 +437,9 @@ impl Engine {
 
     fn construct_step(&mut self) {
         self.construct_steps += 1;
-        if let Some(instance) = self.rect_input.take()
+        if self.construct_steps > self.rect_after
+            && self.best.as_ref().is_none_or(|b| b.obtuse > 0)
+            && let Some(instance) = self.rect_input.take()
             && self.use_rectangles(&instance)
         {
             return;

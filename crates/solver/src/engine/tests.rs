@@ -284,10 +284,33 @@ fn large_orthogonal_polygons_start_from_the_rectangle_construction() {
     e.step();
     e.step();
     assert_eq!(e.phase(), Phase::Improve);
-    // A small input keeps the greedy construction.
+    // A small input keeps the greedy construction while it makes progress: it reaches a
+    // non-obtuse state on its own, and the rectangle construction never replaces it.
     let small = crate::rect::tests::histogram(20, 3);
     let mut e = Engine::new(&small, 1).unwrap();
     e.step();
-    assert!(e.rect_input.is_none() && !e.thin);
+    assert!(!e.thin);
     assert!(e.steiner() < 10, "{}", e.steiner());
+    while e.best_feasible_steiner().is_none() {
+        assert!(!e.thin);
+        e.step();
+    }
+    for _ in 0..5 * small.points.len() {
+        e.step();
+        assert!(!e.thin);
+    }
+}
+
+#[test]
+fn a_small_orthogonal_polygon_falls_back_to_the_rectangle_construction() {
+    let small = crate::rect::tests::histogram(20, 3);
+    assert!(small.points.len() <= LARGE_INPUT);
+    let mut e = Engine::new(&small, 1).unwrap();
+    assert_eq!(e.rect_after, small.points.len() as u64);
+    // As if the greedy construction had spent its steps without a non-obtuse state.
+    e.rect_after = 0;
+    e.step();
+    assert!(e.thin && e.rect_input.is_none());
+    assert_eq!(e.obtuse(), 0);
+    assert!(e.best_feasible_steiner().is_some());
 }
