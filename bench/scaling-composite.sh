@@ -30,13 +30,19 @@ fi
 OUT="$(mktemp -d)"
 trap 'rm -rf "$OUT"' EXIT
 mkdir -p "$CACHE"
-# Steiner count of `solve FILE` at PER * n CPU seconds (the result line's steiner=K).
+# Steiner count of `solve FILE` at PER * n CPU seconds (the result line's steiner=K). A run
+# that ends with obtuse triangles left (status OBTUSE) has no solution: it stops the benchmark
+# rather than enter a sum.
 steiner_of() {
-  local n t
+  local n t line
   n=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["num_points"])' "$1")
   t=$(awk -v p="$PER" -v n="$n" 'BEGIN { printf "%g", p * n }')
-  "$NONOBTUSE" solve "$1" --time "$t" --clock cpu --seed 1 -o "$OUT/sol" 2>/dev/null |
-    grep -o 'steiner=[0-9]*' | tail -1 | cut -d= -f2
+  line=$("$NONOBTUSE" solve "$1" --time "$t" --clock cpu --seed 1 -o "$OUT/sol" 2>/dev/null | tail -1)
+  if [[ "$line" != *" OK "* ]]; then
+    echo "$1: no non-obtuse state within ${t} s: $line" >&2
+    exit 1
+  fi
+  grep -o 'steiner=[0-9]*' <<<"$line" | cut -d= -f2
 }
 max=0
 for k in $PARTS; do [ "$k" -gt "$max" ] && max=$k; done
