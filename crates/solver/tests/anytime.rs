@@ -1,7 +1,7 @@
 //! Anytime and monotone: a session's run does not depend on its budget, so a longer budget
 //! extends the same run (the shorter run's curve is a prefix of the longer one's) and its
 //! best count is never worse. Checked on a small instance (where `exhaustive::SmallDriver`
-//! drives the session when `SMALL_IN_SESSION` is on) and a larger one.
+//! interleaves the engine with position annealing) and a larger one.
 
 mod common;
 use common::{assert_non_obtuse, challenge, steps_session};
@@ -47,9 +47,9 @@ fn assert_monotone(uid: &str, seed: u64, n: u64) {
 
 #[test]
 fn small_instance_longer_budget_extends_the_same_run() {
-    // The longer run goes past the first hand-off to the cluster walk (3,000 engine steps)
-    // and past the first switch of the seed-halving restarts (2,500 steps).
-    assert_monotone("point-set_10_d009159f", 2, 1_600);
+    // Both runs go past the start of the position annealing (500 steps); the longer one
+    // past its first restart (300,000 iterations, 4,700 annealing steps).
+    assert_monotone("point-set_10_d009159f", 2, 4_000);
 }
 
 #[test]
@@ -57,10 +57,10 @@ fn larger_instance_longer_budget_extends_the_same_run() {
     assert_monotone("simple-polygon-exterior-20_40_317d3f6d", 1, 600);
 }
 
-/// On a small instance the session runs the plain engine with its own seed first (with or
-/// without the small-instance search: with the seed-halving restarts it is the first of the
-/// members and runs 2,500 steps before the next starts), so its best is never worse than the
-/// engine's alone over those steps.
+/// On a small instance the session runs the plain engine with its own seed first (with the
+/// position annealing it gets the first 500 steps and every third after them, so 6,600
+/// session steps hold 2,500 of its steps), so its best is never worse than the engine's
+/// alone over those steps.
 #[test]
 fn small_session_is_never_worse_than_its_first_engine_round() {
     for uid in [
@@ -73,7 +73,7 @@ fn small_session_is_never_worse_than_its_first_engine_round() {
             e.step();
         }
         let plain = e.best_feasible_steiner().expect("non-obtuse");
-        let (_, best) = run(&inst, 4, 3_100);
+        let (_, best) = run(&inst, 4, 6_600);
         let best = best.unwrap();
         assert!(best <= plain, "{uid}: session {best} > engine {plain}");
     }

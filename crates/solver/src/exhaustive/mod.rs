@@ -1,4 +1,5 @@
-//! Systematic search for small instances and small clusters (issue #12).
+//! Search for small instances and small clusters (issue #12): systematic over candidates,
+//! and position annealing beyond them.
 //!
 //! The normal solver (constructor + improver) is a randomised local search; on small
 //! instances it stalls one or two Steiner points above the best known, and more steps do
@@ -23,6 +24,11 @@
 //!   `improve` to each result and keeps the best; optionally also runs `complete` from the
 //!   input triangulation with one point fewer than the best so far (then fewer again).
 //!
+//! - [`Anneal`] (`anneal.rs`): simulated annealing over the positions of a few free
+//!   Steiner points (with the altitude feet they force), for one point fewer than the best;
+//!   it reaches configurations no candidate generator proposes. Sessions on instances of at
+//!   most [`ANNEAL_MAX_POINTS`] points interleave it with the engine ([`SmallDriver`]).
+//!
 //! Everything is counted in deterministic nodes (one node = one state expanded), so a node
 //! budget reproduces a run. "Exhaustive" is relative to the candidate generators: a
 //! completion that needs a point none of them proposes is not found.
@@ -46,14 +52,16 @@ use crate::strategy::REPAIR_CANDIDATES;
 use crate::warm_start::{cdt_from_solution, solution_from_cdt};
 use crate::{Session, SolverError, SolverOptions};
 
+mod anneal;
 mod halving;
 mod small;
 mod walk;
 
+pub use anneal::Anneal;
 use halving::Halving;
 
 pub(crate) use small::SmallDriver;
-pub use small::{SMALL_MAX_POINTS, SmallOptions, SmallResult, solve_small};
+pub use small::{ANNEAL_MAX_POINTS, SMALL_MAX_POINTS, SmallOptions, SmallResult, solve_small};
 pub use walk::{Walk, WalkStep};
 
 /// Obtuse triangles whose candidate lists are compared when choosing the branching one.

@@ -157,6 +157,17 @@ pub const SMALL_MAX_POINTS: usize = 30;
 ///   at `bench --time 5` on a loaded machine (fewer steps) 593 against 589.
 const SMALL_IN_SESSION: bool = false;
 
+/// Instances with at most this many input points get position annealing inside every
+/// [`Session`] (see [`Anneal`]), whatever [`SMALL_IN_SESSION`] says.
+pub const ANNEAL_MAX_POINTS: usize = 20;
+/// Driver steps (all engine steps) before annealing starts: the engine's first non-obtuse
+/// states and its quick improvements come in its first few hundred steps.
+const ANNEAL_AFTER: u64 = 500;
+/// Annealing iterations per driver step (about as long as an engine step at 10-20 points).
+const ANNEAL_CHUNK: u64 = 64;
+/// Annealing chunks per engine step once annealing runs.
+const ANNEAL_SHARE: u64 = 2;
+
 /// With [`SMALL_IN_SESSION`], sessions on small instances restart with diverse seeds by
 /// successive halving ([`Halving`]) instead of the cluster walks.
 const HALVING: bool = true;
@@ -176,10 +187,13 @@ const DRIVER_PLATEAU_MOVES: usize = 30;
 /// several times the cost on the small challenge instances).
 const DRIVER_GLOBAL: bool = false;
 
-/// The systematic search wired into a [`Session`] on small instances: rounds of
-/// the normal solver ([`ENGINE_ROUND_STEPS`] steps, a fresh seed each round after the
-/// first), each round's best handed to a cluster [`Walk`], one cluster per session step. The best non-obtuse state over all rounds and walks is kept,
-/// so the session is anytime; the schedule depends only on the seed and the steps done
+/// The small-instance search wired into a [`Session`]. On instances of at most
+/// [`ANNEAL_MAX_POINTS`] points: the engine interleaved with position annealing (see
+/// [`SmallDriver::anneal_step`]). With [`SMALL_IN_SESSION`] on larger small instances:
+/// rounds of the normal solver ([`ENGINE_ROUND_STEPS`] steps, a fresh seed each round after
+/// the first), each round's best handed to a cluster [`Walk`], one cluster per session
+/// step. The best non-obtuse state over all rounds, walks and annealing is kept, so the
+/// session is anytime; the schedule depends only on the seed and the steps done
 /// (never on the budget), so a longer budget extends the same run.
 pub(crate) struct SmallDriver {
     instance: Instance,
@@ -199,14 +213,29 @@ pub(crate) struct SmallDriver {
     /// Restarts with diverse seeds by successive halving (with [`HALVING`], instead of the
     /// cluster walks).
     halving: Option<Halving>,
+    /// Position annealing for one point fewer than the best (instances of at most
+    /// [`ANNEAL_MAX_POINTS`] points), interleaved with the engine.
+    anneal: Option<Anneal>,
+    /// Driver steps so far (the annealing schedule's clock).
+    tick: u64,
 }
 
 impl SmallDriver {
     /// A driver for `instance` when it is small enough, else `None`.
     pub(crate) fn for_instance(instance: &Instance, seed: u64) -> Option<SmallDriver> {
-        if !SMALL_IN_SESSION || instance.points.len() > SMALL_MAX_POINTS {
+        let n = instance.points.len();
+        let anneal = n <= ANNEAL_MAX_POINTS;
+        if !anneal && (!SMALL_IN_SESSION || n > SMALL_MAX_POINTS) {
             return None;
         }
+        let anneal = match anneal {
+            true => Some(Anneal::new(
+                input_cdt(instance).ok()?,
+                instance.points.clone(),
+                seed ^ 0x5851_f42d_4c95_7f2d,
+            )),
+            false => None,
+        };
         let mut search = Search::new(u64::MAX);
         if DRIVER_GLOBAL {
             search = search.with_global(&input_cdt(instance).ok()?);
@@ -223,7 +252,9 @@ impl SmallDriver {
             retired: 0,
             round_end: ENGINE_ROUND_STEPS,
             walked: None,
-            halving: HALVING.then(|| Halving::new(seed)),
+            halving: (anneal.is_none() && HALVING).then(|| Halving::new(seed)),
+            anneal,
+            tick: 0,
         })
     }
 
@@ -256,6 +287,10 @@ impl SmallDriver {
     /// walks (a new round every [`ENGINE_ROUND_STEPS`] of its steps, walking its best only
     /// if that changed); otherwise it restarts with the next seed after each walk.
     pub(crate) fn step(&mut self, engine: &mut Engine) {
+        if self.anneal.is_some() {
+            self.anneal_step(engine);
+            return;
+        }
         if let Some(h) = &mut self.halving {
             match h.step(&self.instance, engine) {
                 Some(e) => {
@@ -310,6 +345,49 @@ impl SmallDriver {
                 self.walk = Some((walk, cdt));
             }
             None => self.end_round(engine),
+        }
+    }
+
+    /// One unit of the annealing schedule: engine steps only for the first [`ANNEAL_AFTER`]
+    /// steps and while nothing is non-obtuse (or the best has one point), then one engine
+    /// step per [`ANNEAL_SHARE`] chunks of annealing for one point fewer than the best. A
+    /// state the annealing finds becomes the best and the engine restarts from it.
+    fn anneal_step(&mut self, engine: &mut Engine) {
+        self.tick += 1;
+        let best = match (engine.best_feasible_steiner(), self.best_steiner()) {
+            (Some(e), Some(d)) => Some(e.min(d)),
+            (e, d) => e.or(d),
+        };
+        let engine_turn = self.tick <= ANNEAL_AFTER || self.tick.is_multiple_of(ANNEAL_SHARE + 1);
+        if best.is_none_or(|b| b <= 1) || (engine_turn && !engine.finished()) {
+            engine.step();
+            return;
+        }
+        self.steps += 1;
+        let target = best.unwrap_or(1) - 1;
+        let Some(anneal) = self.anneal.as_mut() else {
+            return;
+        };
+        if anneal.target() != target {
+            let sol = match &self.best {
+                Some((k, s)) if Some(*k) == best => Some(s.clone()),
+                _ => engine.best_solution(),
+            };
+            let Some(start) = sol.and_then(|s| cdt_from_solution(&self.instance, &s).ok()) else {
+                return;
+            };
+            anneal.set_target(target, &start);
+        }
+        if let Some(found) = anneal.run(ANNEAL_CHUNK) {
+            self.offer(&found);
+            self.round += 1;
+            let seed = self
+                .seed
+                .wrapping_add(self.round.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+            if let Ok(e) = Engine::from_cdt(&self.instance, seed, found) {
+                self.retired += engine.steps();
+                *engine = e;
+            }
         }
     }
 

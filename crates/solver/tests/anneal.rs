@@ -1,0 +1,66 @@
+//! Position annealing (`exhaustive::Anneal`): a seed reproduces the walk, and the state it
+//! reports is non-obtuse within its target, as the independent verifier confirms, even
+//! where the candidate search stops one point above.
+
+mod common;
+use common::{assert_non_obtuse, challenge, steps_session};
+
+use nonobtuse_cdt::Cdt;
+use nonobtuse_model::Instance;
+use nonobtuse_solver::exhaustive::Anneal;
+use nonobtuse_solver::internals::{cdt_from_solution, solution_from_cdt};
+
+fn input_cdt(inst: &Instance) -> Cdt {
+    Cdt::new(inst.points.clone(), &inst.boundary, &inst.constraints).unwrap()
+}
+
+/// Runs `a` in chunks of `chunk` iterations until it finds a state or has done `limit`.
+fn run_until(a: &mut Anneal, chunk: u64, limit: u64) -> Option<Cdt> {
+    while a.iterations() < limit {
+        if let Some(found) = a.run(chunk.min(limit - a.iterations())) {
+            return Some(found);
+        }
+    }
+    None
+}
+
+#[test]
+fn a_seed_reproduces_the_walk_whatever_the_chunks() {
+    let inst = challenge("simple-polygon-exterior-20_10_46c44a43");
+    let base = input_cdt(&inst);
+    let walk = |chunk: u64| {
+        let mut a = Anneal::new(base.clone(), inst.points.clone(), 5);
+        a.set_target(8, &base);
+        let found = run_until(&mut a, chunk, 30_000).map(|c| c.steiner_hash());
+        (found, a.iterations(), a.energy().to_bits())
+    };
+    let one = walk(1_000);
+    assert_eq!(one, walk(777), "the chunk size changed the walk");
+    let mut other = Anneal::new(base.clone(), inst.points.clone(), 6);
+    other.set_target(8, &base);
+    run_until(&mut other, 1_000, 30_000);
+    assert_ne!(
+        one.2,
+        other.energy().to_bits(),
+        "two seeds gave the same walk"
+    );
+}
+
+/// On this 10-point set the engine and the candidate searches stop at 8 Steiner points
+/// (best known 7); annealing the positions of four free points, with the three altitude
+/// feet they force, reaches 7 from the engine's 8.
+#[test]
+fn annealing_reaches_a_count_the_candidate_search_misses() {
+    let inst = challenge("point-set_10_d009159f");
+    let mut session = steps_session(&inst, 1, 2_000);
+    while !session.step_units(256).done {}
+    let engine_best = session.best_solution().unwrap();
+    let best = cdt_from_solution(&inst, &engine_best).unwrap();
+    assert_eq!(best.steiner_count(), 8);
+    let mut a = Anneal::new(input_cdt(&inst), inst.points.clone(), 1);
+    a.set_target(7, &best);
+    let found = run_until(&mut a, 10_000, 400_000).expect("no 7-point state");
+    assert!(found.steiner_count() <= 7);
+    assert_eq!(found.obtuse_count(), 0);
+    assert_non_obtuse(&inst, &solution_from_cdt(&found, &inst.uid));
+}
