@@ -1,6 +1,6 @@
-//! Position annealing (`exhaustive::Anneal`): a seed reproduces the walk, and the state it
-//! reports is non-obtuse within its target, as the independent verifier confirms, even
-//! where the candidate search stops one point above.
+//! Position annealing (`exhaustive::Anneal`): a seed reproduces the walk, and a session
+//! that runs it reaches, on a 10-point set, a count the candidate search misses, with a
+//! solution the independent verifier accepts.
 
 mod common;
 use common::{assert_non_obtuse, challenge, steps_session};
@@ -48,19 +48,27 @@ fn a_seed_reproduces_the_walk_whatever_the_chunks() {
 
 /// On this 10-point set the engine and the candidate searches stop at 8 Steiner points
 /// (best known 7); annealing the positions of four free points, with the three altitude
-/// feet they force, reaches 7 from the engine's 8.
+/// feet they force, reaches 7 from the engine's 8. A session interleaves both; a walk
+/// succeeds in a fraction of its restarts, so the test tries a few seeds (the first that
+/// reaches 7 ends it), each a short deterministic budget.
 #[test]
-fn annealing_reaches_a_count_the_candidate_search_misses() {
+fn a_session_reaches_a_count_the_candidate_search_misses() {
     let inst = challenge("point-set_10_d009159f");
-    let mut session = steps_session(&inst, 1, 2_000);
-    while !session.step_units(256).done {}
-    let engine_best = session.best_solution().unwrap();
-    let best = cdt_from_solution(&inst, &engine_best).unwrap();
-    assert_eq!(best.steiner_count(), 8);
-    let mut a = Anneal::new(input_cdt(&inst), inst.points.clone(), 1);
-    a.set_target(7, &best);
-    let found = run_until(&mut a, 10_000, 400_000).expect("no 7-point state");
-    assert!(found.steiner_count() <= 7);
-    assert_eq!(found.obtuse_count(), 0);
-    assert_non_obtuse(&inst, &solution_from_cdt(&found, &inst.uid));
+    let mut engine_alone = steps_session(&inst, 0, 500);
+    while !engine_alone.step_units(256).done {}
+    assert_eq!(engine_alone.progress().best_steiner, Some(8));
+    let reached = (0..4).find_map(|seed| {
+        let mut s = steps_session(&inst, seed, 6_000);
+        while !s.step_units(256).done {}
+        let sol = s.best_solution().unwrap();
+        assert_non_obtuse(&inst, &sol);
+        (sol.steiner.len() <= 7).then_some(sol)
+    });
+    let sol = reached.expect("no seed reached 7 points in 6,000 steps");
+    let state = cdt_from_solution(&inst, &sol).unwrap();
+    assert_eq!(state.obtuse_count(), 0);
+    assert_eq!(
+        solution_from_cdt(&state, &inst.uid).steiner.len(),
+        sol.steiner.len()
+    );
 }

@@ -65,8 +65,10 @@ pub struct Anneal {
     /// Grid of interior points: multiples of `2^-grid_bits`.
     grid_bits: u32,
     rng: Pcg64,
-    /// A state with at most this many Steiner points is sought.
+    /// A state with at most this many points added to `base` is sought.
     target: usize,
+    /// Iterations of one restart's cooling schedule.
+    restart_iters: u64,
     /// Restarts for this target so far.
     restart: u64,
     cur: Vec<Free>,
@@ -112,15 +114,67 @@ impl Anneal {
             grid_bits,
             rng: Pcg64::seed_from_u64(seed),
             target: 0,
+            restart_iters: RESTART_ITERS,
             restart: 0,
             cur: Vec::new(),
             energy: f64::INFINITY,
-            iter: RESTART_ITERS,
+            iter: u64::MAX,
             start: Vec::new(),
             m0: 1,
             mixed: false,
             iterations: 0,
         }
+    }
+
+    /// A local annealer: `base` is a state from which the Steiner points `removed` were
+    /// taken out; it looks for at most `removed.len() − 1` points (with their forced feet)
+    /// that leave `base` non-obtuse, drawn and moved within a disk around the removed
+    /// points, restarts of `restart_iters` iterations starting from them or at random.
+    pub fn around(
+        base: Cdt,
+        inputs: Vec<Point>,
+        seed: u64,
+        removed: &[Point],
+        restart_iters: u64,
+    ) -> Anneal {
+        let pts: Vec<(f64, f64)> = removed.iter().map(Point::to_f64).collect();
+        let k = pts.len().max(1) as f64;
+        let cx = pts.iter().map(|p| p.0).sum::<f64>() / k;
+        let cy = pts.iter().map(|p| p.1).sum::<f64>() / k;
+        let spread = pts
+            .iter()
+            .map(|p| (p.0 - cx).hypot(p.1 - cy))
+            .fold(0.0, f64::max);
+        let radius = (1.5 * spread).max(1.0);
+        let mut a = Anneal::new(base, inputs, seed);
+        a.diam = 2.0 * radius;
+        let inside = |x: f64, y: f64| (x - cx).hypot(y - cy) <= radius;
+        let near = |t: u32| {
+            let [p, q, r] = a.base.triangle_points(t).map(|p| p.to_f64());
+            inside((p.0 + q.0 + r.0) / 3.0, (p.1 + q.1 + r.1) / 3.0)
+                || [p, q, r].iter().any(|v| inside(v.0, v.1))
+        };
+        let region: Vec<u32> = a.region.iter().copied().filter(|&t| near(t)).collect();
+        if !region.is_empty() {
+            a.region = region;
+        }
+        a.segs.retain(|(p, q)| {
+            let ((x0, y0), (x1, y1)) = (p.to_f64(), q.to_f64());
+            inside(x0, y0) || inside(x1, y1) || inside((x0 + x1) / 2.0, (y0 + y1) / 2.0)
+        });
+        a.restart_iters = restart_iters;
+        a.target = removed.len().saturating_sub(1);
+        a.start = removed
+            .iter()
+            .filter(|p| !a.on_any_segment(p))
+            .cloned()
+            .collect();
+        let on_segments = removed.len() - a.start.len();
+        a.m0 = a
+            .target
+            .saturating_sub(on_segments)
+            .clamp(1, a.target.max(2) - 1);
+        a
     }
 
     /// Looks for states with at most `target` Steiner points from now on; `best` is the
@@ -132,7 +186,7 @@ impl Anneal {
         }
         self.target = target;
         self.restart = 0;
-        self.iter = RESTART_ITERS;
+        self.iter = u64::MAX;
         self.start = best
             .steiner_vertices()
             .into_iter()
@@ -173,13 +227,13 @@ impl Anneal {
             return None;
         }
         for _ in 0..n {
-            if self.iter >= RESTART_ITERS {
+            if self.iter >= self.restart_iters {
                 self.begin_restart();
                 continue;
             }
             self.iterations += 1;
             if self.iterate() {
-                self.iter = RESTART_ITERS;
+                self.iter = u64::MAX;
                 return self.state();
             }
         }
@@ -219,7 +273,7 @@ impl Anneal {
 
     /// One Metropolis move; true when it reached a state that counts.
     fn iterate(&mut self) -> bool {
-        let t = self.iter as f64 / RESTART_ITERS as f64;
+        let t = self.iter as f64 / self.restart_iters as f64;
         self.iter += 1;
         let temp = T_HI * (T_LO / T_HI).powf(t);
         let i = below(&mut self.rng, self.cur.len());
@@ -412,10 +466,11 @@ fn forced_feet(cdt: &mut Cdt, cap: usize) -> usize {
     added
 }
 
-/// Summed excess over 90° of the angles of the region triangles (degrees, floats).
+/// Summed excess over 90° of the obtuse angles (degrees, floats; only obtuse triangles
+/// have one, and the CDT indexes them).
 fn angle_excess(cdt: &Cdt) -> f64 {
     let mut e = 0.0;
-    for t in cdt.region_triangles() {
+    for t in cdt.obtuse_iter() {
         let [a, b, c] = cdt.triangle_points(t).map(|p| p.to_f64());
         for (p, q, r) in [(a, b, c), (b, c, a), (c, a, b)] {
             let u = (q.0 - p.0, q.1 - p.1);
