@@ -58,13 +58,13 @@ fn a_session_reaches_a_count_the_candidate_search_misses() {
     while !engine_alone.step_units(256).done {}
     assert_eq!(engine_alone.progress().best_steiner, Some(8));
     let reached = (0..4).find_map(|seed| {
-        let mut s = steps_session(&inst, seed, 6_000);
+        let mut s = steps_session(&inst, seed, 30_000);
         while !s.step_units(256).done {}
         let sol = s.best_solution().unwrap();
         assert_non_obtuse(&inst, &sol);
         (sol.steiner.len() <= 7).then_some(sol)
     });
-    let sol = reached.expect("no seed reached 7 points in 6,000 steps");
+    let sol = reached.expect("no seed reached 7 points in 30,000 steps");
     let state = cdt_from_solution(&inst, &sol).unwrap();
     assert_eq!(state.obtuse_count(), 0);
     assert_eq!(

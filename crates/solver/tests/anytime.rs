@@ -48,8 +48,8 @@ fn assert_monotone(uid: &str, seed: u64, n: u64) {
 #[test]
 fn small_instance_longer_budget_extends_the_same_run() {
     // Both runs go past the start of the position annealing (500 steps); the longer one
-    // past its first restart (300,000 iterations, 4,700 annealing steps).
-    assert_monotone("point-set_10_d009159f", 2, 4_000);
+    // past the end of its first restart (300,000 iterations: 25,000 annealing steps of 12).
+    assert_monotone("point-set_10_d009159f", 2, 26_000);
 }
 
 #[test]
@@ -58,8 +58,8 @@ fn larger_instance_longer_budget_extends_the_same_run() {
 }
 
 /// On a small instance the session runs the plain engine with its own seed first (with the
-/// position annealing it gets the first 500 steps and every third after them, so 6,600
-/// session steps hold 2,500 of its steps), so its best is never worse than the engine's
+/// position annealing it gets the first 500 steps and every other one after them, so 4,600
+/// session steps hold 2,550 of its steps), so its best is never worse than the engine's
 /// alone over those steps.
 #[test]
 fn small_session_is_never_worse_than_its_first_engine_round() {
@@ -73,7 +73,7 @@ fn small_session_is_never_worse_than_its_first_engine_round() {
             e.step();
         }
         let plain = e.best_feasible_steiner().expect("non-obtuse");
-        let (_, best) = run(&inst, 4, 6_600);
+        let (_, best) = run(&inst, 4, 4_600);
         let best = best.unwrap();
         assert!(best <= plain, "{uid}: session {best} > engine {plain}");
     }

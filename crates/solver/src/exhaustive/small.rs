@@ -163,10 +163,14 @@ pub const ANNEAL_MAX_POINTS: usize = 20;
 /// Driver steps (all engine steps) before annealing starts: the engine's first non-obtuse
 /// states and its quick improvements come in its first few hundred steps.
 const ANNEAL_AFTER: u64 = 500;
-/// Annealing iterations per driver step (about as long as an engine step at 10-20 points).
-const ANNEAL_CHUNK: u64 = 64;
-/// Annealing chunks per engine step once annealing runs.
-const ANNEAL_SHARE: u64 = 2;
+/// Point insertions per annealing chunk: a chunk is `ANNEAL_CHUNK_INSERTS / (target + 1)`
+/// iterations (an iteration inserts about `target` points), about as long as an engine step.
+const ANNEAL_CHUNK_INSERTS: u64 = 100;
+/// Annealing chunks per engine step once annealing runs: one, so the two share the time
+/// about equally. Two chunks of 64 iterations (nine tenths of the time to annealing) lost a
+/// point on `simple-polygon-exterior_10_c5616894`, where the engine alone needs 20,000-40,000
+/// steps (5-9 s) to reach the best known.
+const ANNEAL_SHARE: u64 = 1;
 
 /// With [`SMALL_IN_SESSION`], sessions on small instances restart with diverse seeds by
 /// successive halving ([`Halving`]) instead of the cluster walks.
@@ -350,7 +354,8 @@ impl SmallDriver {
 
     /// One unit of the annealing schedule: engine steps only for the first [`ANNEAL_AFTER`]
     /// steps and while nothing is non-obtuse (or the best has one point), then one engine
-    /// step per [`ANNEAL_SHARE`] chunks of annealing for one point fewer than the best. A
+    /// step per [`ANNEAL_SHARE`] chunks of annealing for one point fewer than the best
+    /// (chunks of [`ANNEAL_CHUNK_INSERTS`] point insertions). A
     /// state the annealing finds becomes the best and the engine restarts from it.
     fn anneal_step(&mut self, engine: &mut Engine) {
         self.tick += 1;
@@ -378,7 +383,8 @@ impl SmallDriver {
             };
             anneal.set_target(target, &start);
         }
-        if let Some(found) = anneal.run(ANNEAL_CHUNK) {
+        let chunk = (ANNEAL_CHUNK_INSERTS / (target as u64 + 1)).max(1);
+        if let Some(found) = anneal.run(chunk) {
             self.offer(&found);
             self.round += 1;
             let seed = self
