@@ -13,6 +13,7 @@ use nonobtuse_exact::{AngleClass, Point, SegmentPosition, angle_at, on_segment};
 use nonobtuse_model::{Instance, Solution};
 use nonobtuse_solver::exhaustive::Anneal;
 use nonobtuse_solver::internals::cdt_from_solution;
+use nonobtuse_solver::{Session, SolverOptions};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -39,8 +40,23 @@ fn main() {
                 nonobtuse_model::parse_solution(&std::fs::read_to_string(f).unwrap()).unwrap();
             cdt_from_solution(&inst, &sol).unwrap()
         }
-        None => base.clone(),
+        None => {
+            let options = SolverOptions {
+                seed,
+                time_limit_ms: f64::INFINITY,
+                max_steps: Some(500),
+            };
+            let mut session = Session::new(&inst, options).unwrap();
+            while !session.step_units(100).done {}
+            match session.best_solution() {
+                Some(sol) if session.progress().best_steiner.is_some() => {
+                    cdt_from_solution(&inst, &sol).unwrap()
+                }
+                _ => base.clone(),
+            }
+        }
     };
+    println!("start: {} Steiner points", best.steiner_count());
     let segs: Vec<(Point, Point)> = base
         .constrained_edges()
         .into_iter()
