@@ -296,9 +296,10 @@ impl Session {
     fn budget_left(&self) -> bool {
         !self.stopped
             && self.options.max_steps.is_none_or(|m| self.steps() < m)
-            // The small-instance search restarts a finished engine; nothing beats 0 points.
+            // The small-instance search restarts a finished engine or anneals on; nothing
+            // beats 0 points.
             && match &self.small {
-                Some(_) => self.best_feasible_steiner() != Some(0),
+                Some(d) => self.best_feasible_steiner() != Some(0) && !d.exhausted(&self.engine),
                 None => !self.engine.finished(),
             }
     }

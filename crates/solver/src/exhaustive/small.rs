@@ -364,7 +364,12 @@ impl SmallDriver {
             (e, d) => e.or(d),
         };
         let engine_turn = self.tick <= ANNEAL_AFTER || self.tick.is_multiple_of(ANNEAL_SHARE + 1);
-        if best.is_none_or(|b| b <= 1) || (engine_turn && !engine.finished()) {
+        let nothing_to_anneal = best.is_none_or(|b| b <= 1);
+        if nothing_to_anneal || (engine_turn && !engine.finished()) {
+            if engine.finished() {
+                // Count the step so a step budget runs out (see `exhausted`).
+                self.steps += 1;
+            }
             engine.step();
             return;
         }
@@ -395,6 +400,19 @@ impl SmallDriver {
                 *engine = e;
             }
         }
+    }
+
+    /// Nothing is left to do: with annealing, the engine finished and there is no target
+    /// below the best (no non-obtuse state, or one with at most one point).
+    pub(crate) fn exhausted(&self, engine: &Engine) -> bool {
+        self.anneal.is_some()
+            && engine.finished()
+            && engine
+                .best_feasible_steiner()
+                .into_iter()
+                .chain(self.best_steiner())
+                .min()
+                .is_none_or(|b| b <= 1)
     }
 
     /// After a round: the next round of the same engine, or (if it finished, or without
