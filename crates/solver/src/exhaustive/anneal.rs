@@ -30,9 +30,11 @@ use crate::rng::{below, unit};
 /// challenge set was found after 161,000 and 263,000 iterations of two 300,000-iteration
 /// runs.
 const RESTART_ITERS: u64 = 300_000;
-/// Start and end temperature of the geometric cooling (degrees of angle excess).
+/// Start temperature of the geometric cooling (degrees of angle excess).
 const T_HI: f64 = 5.0;
-const T_LO: f64 = 0.02;
+/// `ln(T_LO / T_HI)` for the end temperature `T_LO` = 0.02: a literal, so that no libm
+/// function enters the walk.
+const LN_COOLING: f64 = -5.521_460_917_862_246;
 /// Other free-point counts tried per target, around the likely one.
 const MAX_FEET_SPLIT: usize = 4;
 /// Probability that a move re-places a point at random instead of nudging it.
@@ -275,7 +277,7 @@ impl Anneal {
     fn iterate(&mut self) -> bool {
         let t = self.iter as f64 / self.restart_iters as f64;
         self.iter += 1;
-        let temp = T_HI * (T_LO / T_HI).powf(t);
+        let temp = T_HI * exp(t * LN_COOLING);
         let i = below(&mut self.rng, self.cur.len());
         let old = self.cur[i].clone();
         let r = unit(&mut self.rng);
@@ -315,7 +317,7 @@ impl Anneal {
         }
         match self.evaluate() {
             Some((e, obtuse, total)) => {
-                if e <= self.energy || unit(&mut self.rng) < (-(e - self.energy) / temp).exp() {
+                if e <= self.energy || unit(&mut self.rng) < exp(-(e - self.energy) / temp) {
                     self.energy = e;
                     return obtuse == 0 && total <= self.target;
                 }
@@ -328,14 +330,14 @@ impl Anneal {
 
     /// A move's scale: log-uniform between 10^-4 and 10^-1 of the diameter.
     fn step_size(&mut self) -> f64 {
-        self.diam * 10f64.powf(-4.0 + 3.0 * unit(&mut self.rng))
+        self.diam * 1e-4 * exp(3.0 * std::f64::consts::LN_10 * unit(&mut self.rng))
     }
 
-    /// A standard normal deviate (Box–Muller).
+    /// A deviate of mean 0 and variance 1, close to normal: the centred sum of four uniform
+    /// ones (Irwin–Hall), scaled.
     fn normal(&mut self) -> f64 {
-        let u = unit(&mut self.rng).max(1e-300);
-        let v = unit(&mut self.rng);
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        let sum: f64 = (0..4).map(|_| unit(&mut self.rng)).sum();
+        (sum - 2.0) * 3f64.sqrt()
     }
 
     /// The grid point nearest `(x, y)` (None if it is not finite or too large).
@@ -478,9 +480,68 @@ fn angle_excess(cdt: &Cdt) -> f64 {
             let dot = u.0 * v.0 + u.1 * v.1;
             if dot < 0.0 {
                 let cos = dot / ((u.0 * u.0 + u.1 * u.1).sqrt() * (v.0 * v.0 + v.1 * v.1).sqrt());
-                e += cos.clamp(-1.0, 0.0).acos().to_degrees() - 90.0;
+                // The angle is 90° + asin(−cos).
+                e += asin((-cos).clamp(0.0, 1.0)).to_degrees();
             }
         }
     }
     e
+}
+
+// The walk's float steps use only the IEEE basic operations and square roots (correctly
+// rounded on every platform) and these two functions built from them, not libm's `exp`,
+// `ln`, `cos` or `acos`, which may differ in the last bit between the native build and wasm:
+// a seed gives the same walk in the CLI and in the page.
+
+/// `e^x` for `|x| <= 700` (0 below): a Taylor polynomial at `x / 2^20`, squared 20 times
+/// (relative error about 1e-10).
+fn exp(x: f64) -> f64 {
+    if x < -700.0 {
+        return 0.0;
+    }
+    let y = x.min(700.0) / (1u64 << 20) as f64;
+    let mut p = 1.0 + y * (1.0 + y * (0.5 + y * (1.0 / 6.0 + y / 24.0)));
+    for _ in 0..20 {
+        p *= p;
+    }
+    p
+}
+
+/// `asin(s)` for `s` in `[0, 1]`: three half-angle reductions
+/// (`asin s = 2 asin(s / sqrt(2 (1 + sqrt(1 − s²))))`) to below 0.2, then its Taylor series.
+fn asin(s: f64) -> f64 {
+    let mut z = s;
+    for _ in 0..3 {
+        z /= (2.0 * (1.0 + (1.0 - z * z).max(0.0).sqrt())).sqrt();
+    }
+    let z2 = z * z;
+    let series = z
+        * (1.0
+            + z2 * (1.0 / 6.0
+                + z2 * (3.0 / 40.0
+                    + z2 * (5.0 / 112.0 + z2 * (35.0 / 1152.0 + z2 * (63.0 / 2816.0))))));
+    8.0 * series
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_portable_exp_and_asin_match_libm() {
+        for i in 0..=1400 {
+            let x = -700.0 + i as f64;
+            let rel = (exp(x) - x.exp()).abs() / x.exp();
+            assert!(rel < 1e-9, "exp({x}): {} vs {}", exp(x), x.exp());
+        }
+        for i in 0..=1000 {
+            let s = i as f64 / 1000.0;
+            assert!(
+                (asin(s) - s.asin()).abs() < 1e-10,
+                "asin({s}): {} vs {}",
+                asin(s),
+                s.asin()
+            );
+        }
+    }
 }
