@@ -10,14 +10,15 @@
 //! corner faces a constrained edge, the exact foot of its altitude on that edge is
 //! inserted (a point on a segment with one inner neighbour needs two right angles there,
 //! so such feet are where a solution puts them). The energy is the summed excess over 90°
-//! of every angle (floats steer the walk), half a point per obtuse triangle, and three per
-//! point above the target. A state counts only when its exact CDT has no obtuse triangle
+//! of the obtuse angles (floats steer the walk), half a point per obtuse triangle, and three
+//! per point above the target. A state counts only when its exact CDT has no obtuse triangle
 //! and at most `target` Steiner points.
 //!
-//! Restarts cycle `m` over `target − 1, target − 2, …` (the number of forced feet is not
-//! known in advance, and the walk only succeeds with the right split), starting from random
-//! points or from the best state's free points. Everything is drawn from the seed and counted
-//! in iterations, so a seed and an iteration count reproduce a run.
+//! The walk only succeeds with the right split between free points and forced feet, which
+//! is not known in advance: restarts try `m` around the target minus the best state's points
+//! on segments ([`split_order`]), starting from random points or from the best state's
+//! interior points. Everything is drawn from the seed and counted in iterations, so a seed
+//! and an iteration count reproduce a run.
 
 use nonobtuse_cdt::Cdt;
 use nonobtuse_exact::{BigInt, BigRational, Point, SegmentPosition, on_segment};
@@ -166,16 +167,7 @@ impl Anneal {
         });
         a.restart_iters = restart_iters;
         a.target = removed.len().saturating_sub(1);
-        a.start = removed
-            .iter()
-            .filter(|p| !a.on_any_segment(p))
-            .cloned()
-            .collect();
-        let on_segments = removed.len() - a.start.len();
-        a.m0 = a
-            .target
-            .saturating_sub(on_segments)
-            .clamp(1, a.target.max(2) - 1);
+        a.start_from(removed.to_vec());
         a
     }
 
@@ -189,16 +181,23 @@ impl Anneal {
         self.target = target;
         self.restart = 0;
         self.iter = u64::MAX;
-        self.start = best
-            .steiner_vertices()
+        let points = best.steiner_vertices().into_iter();
+        self.start_from(points.map(|v| best.point(v).clone()).collect());
+    }
+
+    /// Takes the restarts' start from the Steiner points of the best state known: its
+    /// interior points, and `m0`, the target minus its points on segments.
+    fn start_from(&mut self, points: Vec<Point>) {
+        let total = points.len();
+        self.start = points
             .into_iter()
-            .map(|v| best.point(v).clone())
             .filter(|p| !self.on_any_segment(p))
             .collect();
-        let on_segments = best.steiner_count() - self.start.len();
-        self.m0 = target
+        let on_segments = total - self.start.len();
+        self.m0 = self
+            .target
             .saturating_sub(on_segments)
-            .clamp(1, target.max(2) - 1);
+            .clamp(1, self.target.max(2) - 1);
     }
 
     /// Iterations done over all targets (the annealing's deterministic clock).

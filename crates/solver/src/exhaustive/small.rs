@@ -359,10 +359,7 @@ impl SmallDriver {
     /// state the annealing finds becomes the best and the engine restarts from it.
     fn anneal_step(&mut self, engine: &mut Engine) {
         self.tick += 1;
-        let best = match (engine.best_feasible_steiner(), self.best_steiner()) {
-            (Some(e), Some(d)) => Some(e.min(d)),
-            (e, d) => e.or(d),
-        };
+        let best = self.best_count(engine);
         let engine_turn = self.tick <= ANNEAL_AFTER || self.tick.is_multiple_of(ANNEAL_SHARE + 1);
         let nothing_to_anneal = best.is_none_or(|b| b <= 1);
         if nothing_to_anneal || (engine_turn && !engine.finished()) {
@@ -405,14 +402,16 @@ impl SmallDriver {
     /// Nothing is left to do: with annealing, the engine finished and there is no target
     /// below the best (no non-obtuse state, or one with at most one point).
     pub(crate) fn exhausted(&self, engine: &Engine) -> bool {
-        self.anneal.is_some()
-            && engine.finished()
-            && engine
-                .best_feasible_steiner()
-                .into_iter()
-                .chain(self.best_steiner())
-                .min()
-                .is_none_or(|b| b <= 1)
+        self.anneal.is_some() && engine.finished() && self.best_count(engine).is_none_or(|b| b <= 1)
+    }
+
+    /// The best non-obtuse count of the engine and the driver.
+    fn best_count(&self, engine: &Engine) -> Option<usize> {
+        engine
+            .best_feasible_steiner()
+            .into_iter()
+            .chain(self.best_steiner())
+            .min()
     }
 
     /// After a round: the next round of the same engine, or (if it finished, or without
