@@ -184,7 +184,7 @@ pub struct Session {
     history: Vec<HistoryPoint>,
     /// Steiner count of the solution a warm start began from.
     warm_start: Option<usize>,
-    /// The systematic search on small instances (see [`exhaustive::SMALL_MAX_POINTS`]).
+    /// The small-instance schedule (see [`exhaustive::SMALL_SESSION_MAX_POINTS`]).
     small: Option<exhaustive::SmallDriver>,
 }
 
@@ -296,8 +296,8 @@ impl Session {
     fn budget_left(&self) -> bool {
         !self.stopped
             && self.options.max_steps.is_none_or(|m| self.steps() < m)
-            // The small-instance search restarts a finished engine or anneals on; nothing
-            // beats 0 points.
+            // The small-instance schedule restarts and anneals on after the main engine
+            // finished; nothing beats 0 points.
             && match &self.small {
                 Some(d) => self.best_feasible_steiner() != Some(0) && !d.exhausted(&self.engine),
                 None => !self.engine.finished(),

@@ -48,9 +48,9 @@ fn a_seed_reproduces_the_walk_whatever_the_chunks() {
 
 /// On this 10-point set the engine and the candidate searches stop at 8 Steiner points
 /// (best known 7); annealing the positions of four free points, with the three altitude
-/// feet they force, reaches 7 from the engine's 8. A session interleaves both; a walk
-/// succeeds in a fraction of its restarts, so the test tries a few seeds (the first that
-/// reaches 7 ends it), each a short deterministic budget.
+/// feet they force, reaches 7 from the engine's 8. A session gives the annealing a quarter
+/// of its steps; a walk succeeds in a fraction of its restarts, so the test tries a few
+/// seeds (the first that reaches 7 ends it), each a deterministic budget.
 #[test]
 fn a_session_reaches_a_count_the_candidate_search_misses() {
     let inst = challenge("point-set_10_d009159f");
@@ -58,13 +58,13 @@ fn a_session_reaches_a_count_the_candidate_search_misses() {
     while !engine_alone.step_units(256).done {}
     assert_eq!(engine_alone.progress().best_steiner, Some(8));
     let reached = (0..4).find_map(|seed| {
-        let mut s = steps_session(&inst, seed, 30_000);
+        let mut s = steps_session(&inst, seed, 60_000);
         while !s.step_units(256).done {}
         let sol = s.best_solution().unwrap();
         assert_non_obtuse(&inst, &sol);
         (sol.steiner.len() <= 7).then_some(sol)
     });
-    let sol = reached.expect("no seed reached 7 points in 30,000 steps");
+    let sol = reached.expect("no seed reached 7 points in 60,000 steps");
     let state = cdt_from_solution(&inst, &sol).unwrap();
     assert_eq!(state.obtuse_count(), 0);
     assert_eq!(

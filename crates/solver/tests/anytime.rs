@@ -1,7 +1,7 @@
 //! Anytime and monotone: a session's run does not depend on its budget, so a longer budget
 //! extends the same run (the shorter run's curve is a prefix of the longer one's) and its
 //! best count is never worse. Checked on a small instance (where `exhaustive::SmallDriver`
-//! interleaves the engine with position annealing) and a larger one.
+//! interleaves the engine with short restarts and position annealing) and a larger one.
 
 mod common;
 use common::{assert_non_obtuse, challenge, steps_session};
@@ -47,9 +47,10 @@ fn assert_monotone(uid: &str, seed: u64, n: u64) {
 
 #[test]
 fn small_instance_longer_budget_extends_the_same_run() {
-    // Both runs go past the start of the position annealing (500 steps); the longer one
-    // past the end of its first restart (300,000 iterations: 25,000 annealing steps of 12).
-    assert_monotone("point-set_10_d009159f", 2, 26_000);
+    // Both runs go past the start of the restarts and the annealing (500 steps); in the
+    // longer one a short restart ends below the main engine's best and takes over (9 -> 8
+    // points between 15,000 and 20,000 steps).
+    assert_monotone("simple-polygon-exterior-20_10_46c44a43", 1, 15_000);
 }
 
 #[test]
@@ -57,10 +58,9 @@ fn larger_instance_longer_budget_extends_the_same_run() {
     assert_monotone("simple-polygon-exterior-20_40_317d3f6d", 1, 600);
 }
 
-/// On a small instance the session runs the plain engine with its own seed first (with the
-/// position annealing it gets the first 500 steps and every other one after them, so 4,600
-/// session steps hold 2,550 of its steps), so its best is never worse than the engine's
-/// alone over those steps.
+/// On a small instance the session runs the plain engine with its own seed first (it gets
+/// the first 500 steps and every other one after them, so 4,600 session steps hold 2,550
+/// of its steps), so its best is never worse than the engine's alone over those steps.
 #[test]
 fn small_session_is_never_worse_than_its_first_engine_round() {
     for uid in [

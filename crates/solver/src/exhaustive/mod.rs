@@ -26,8 +26,10 @@
 //!
 //! - [`Anneal`] (`anneal.rs`): simulated annealing over the positions of a few free
 //!   Steiner points (with the altitude feet they force), for one point fewer than the best;
-//!   it reaches configurations no candidate generator proposes. Sessions on instances of at
-//!   most [`ANNEAL_MAX_POINTS`] points interleave it with the engine ([`SmallDriver`]).
+//!   it reaches configurations no candidate generator proposes.
+//! - [`SmallDriver`] (`small.rs`): what every session on an instance of at most
+//!   [`SMALL_SESSION_MAX_POINTS`] points runs: the main engine, short restarts from scratch
+//!   with their own seeds, and position annealing, in turn.
 //!
 //! Everything is counted in deterministic nodes (one node = one state expanded), so a node
 //! budget reproduces a run. "Exhaustive" is relative to the candidate generators: a
@@ -53,15 +55,13 @@ use crate::warm_start::{cdt_from_solution, solution_from_cdt};
 use crate::{Session, SolverError, SolverOptions};
 
 mod anneal;
-mod halving;
 mod small;
 mod walk;
 
 pub use anneal::Anneal;
-use halving::Halving;
 
 pub(crate) use small::SmallDriver;
-pub use small::{ANNEAL_MAX_POINTS, SMALL_MAX_POINTS, SmallOptions, SmallResult, solve_small};
+pub use small::{SMALL_SESSION_MAX_POINTS, SmallOptions, SmallResult, solve_small};
 pub use walk::{Walk, WalkStep};
 
 /// Obtuse triangles whose candidate lists are compared when choosing the branching one.
