@@ -166,9 +166,9 @@ enum Lane {
 
 /// The lanes in turn, one per driver step: half the time to the main engine, a quarter
 /// each to short restarts and to annealing. Measured at 5 CPU s on 14 small challenge
-/// instances × 8 seeds (README, "Small instances"): restarts in place of half the
-/// annealing raised the runs at the best known from 22 to 32 of 112; taking the time from
-/// the main engine instead cost the instances that need one long run.
+/// instances × 8 seeds (`bench/small-near-set.txt`, README "short restarts"): restarts in
+/// place of half the annealing raised the runs at the best known from 22 to 36 of 112;
+/// taking the time from the main engine instead cost the instances that need one long run.
 const LANES: [Lane; 4] = [Lane::Restart, Lane::Engine, Lane::Anneal, Lane::Engine];
 
 /// The small-instance schedule inside a [`Session`], on instances of at most
