@@ -256,20 +256,7 @@ impl SmallDriver {
     pub(crate) fn step(&mut self, engine: &mut Engine) {
         self.tick += 1;
         let best = self.best_count(engine);
-        let lane = match best {
-            _ if self.tick <= ENGINE_ALONE => Lane::Engine,
-            None => Lane::Engine,
-            Some(_) => LANES[((self.tick - ENGINE_ALONE) % LANES.len() as u64) as usize],
-        };
-        let lane = match lane {
-            Lane::Anneal if best.is_none_or(|b| b <= 1) => Lane::Engine,
-            lane => lane,
-        };
-        let lane = match lane {
-            Lane::Engine if engine.finished() && best.is_some_and(|b| b > 0) => Lane::Restart,
-            lane => lane,
-        };
-        match lane {
+        match self.lane(best, engine.finished()) {
             Lane::Engine => {
                 if engine.finished() {
                     // Count the step so a step budget runs out (see `exhausted`).
@@ -279,6 +266,22 @@ impl SmallDriver {
             }
             Lane::Restart => self.restart_step(engine),
             Lane::Anneal => self.anneal_step(engine, best.unwrap_or(1) - 1),
+        }
+    }
+
+    /// The lane of this tick, given the best count and whether the main engine finished.
+    fn lane(&self, best: Option<usize>, engine_finished: bool) -> Lane {
+        let lane = match best {
+            Some(_) if self.tick > ENGINE_ALONE => {
+                LANES[((self.tick - ENGINE_ALONE) % LANES.len() as u64) as usize]
+            }
+            _ => Lane::Engine,
+        };
+        match lane {
+            Lane::Anneal if best.is_some_and(|b| b > 1) => Lane::Anneal,
+            Lane::Restart => Lane::Restart,
+            _ if engine_finished && best.is_some_and(|b| b > 0) => Lane::Restart,
+            _ => Lane::Engine,
         }
     }
 
