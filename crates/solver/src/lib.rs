@@ -393,6 +393,23 @@ impl Session {
         self.engine.snapshot()
     }
 
+    /// Continues a small-instance session (see [`exhaustive::SMALL_SESSION_MAX_POINTS`])
+    /// from `start`, a better solution found elsewhere: its main engine restarts from
+    /// `start` with `seed` and the rest of its schedule goes on (short restarts with the
+    /// session's own seeds, annealing). False, and nothing changes, on larger instances
+    /// (start a new session there), on a stopped session, or if `start` does not fit the
+    /// instance.
+    pub fn adopt(&mut self, start: &Solution, seed: u64) -> bool {
+        let Some(d) = self.small.as_mut().filter(|_| !self.stopped) else {
+            return false;
+        };
+        let adopted = d.adopt(&mut self.engine, start, seed);
+        if adopted {
+            self.record_history();
+        }
+        adopted
+    }
+
     /// Stops the session: later steps do nothing.
     pub fn stop(&mut self) {
         self.stopped = true;

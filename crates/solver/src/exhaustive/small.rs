@@ -355,6 +355,22 @@ impl SmallDriver {
         }
     }
 
+    /// Continues from `start`, a better solution found elsewhere (another portfolio
+    /// member's): it becomes the main engine's start, with `seed`, while the schedule
+    /// (its tick, the short restart in progress, the annealing) goes on. False, and nothing
+    /// changes, if `start` does not fit the instance.
+    pub(crate) fn adopt(&mut self, engine: &mut Engine, start: &Solution, seed: u64) -> bool {
+        let Ok(cdt) = cdt_from_solution(&self.instance, start) else {
+            return false;
+        };
+        let Ok(e) = Engine::from_cdt(&self.instance, seed, cdt) else {
+            return false;
+        };
+        self.retired += engine.steps();
+        *engine = e;
+        true
+    }
+
     /// Nothing is left to do: the main engine finished and nothing can beat the best (no
     /// non-obtuse state at all, or one with at most one point).
     pub(crate) fn exhausted(&self, engine: &Engine) -> bool {

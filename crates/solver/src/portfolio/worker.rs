@@ -270,6 +270,13 @@ impl Worker {
     fn restart_from(&mut self, start: &Solution) {
         self.restarts += 1;
         let seed = restart_seed(self.seed, self.restarts);
+        // On small instances the session keeps its schedule around the adopted solution:
+        // a new session would start its short restarts over, and a member that adopts
+        // every round would never finish one.
+        if self.session.adopt(start, seed) {
+            self.steps_before += 1;
+            return;
+        }
         if let Ok(s) = Session::from_solution(&self.instance, start, session_options(seed)) {
             self.steps_before = self.steps() + 1;
             self.session = s;
