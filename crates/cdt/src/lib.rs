@@ -368,13 +368,6 @@ impl Cdt {
         })
     }
 
-    /// Region triangles with an obtuse corner, ascending: [`Cdt::obtuse_triangles`] as an
-    /// iterator. (It once scanned every triangle; sorting the maintained set costs time for
-    /// the few obtuse triangles of a repair, not for a state of tens of thousands.)
-    pub fn obtuse_iter(&self) -> impl Iterator<Item = TriId> + '_ {
-        self.obtuse_triangles().into_iter()
-    }
-
     /// An order-independent hash of the set of live Steiner points (XOR of [`point_hash`]),
     /// maintained incrementally and restored by rollback: equal Steiner sets give equal
     /// hashes. For transposition tables.

@@ -586,7 +586,6 @@ fn steiner_hash_is_a_set_hash() {
     assert_eq!(a.steiner_hash(), b.steiner_hash());
     a.check_invariants().unwrap();
     b.check_invariants().unwrap();
-    assert_eq!(a.obtuse_iter().collect::<Vec<_>>(), a.obtuse_triangles());
 }
 
 #[test]

@@ -40,7 +40,10 @@ pub(crate) fn superseded(cdt: &Cdt, t: TriId) -> bool {
 
 /// Obtuse region triangles that are not superseded.
 pub(crate) fn non_superseded_count(cdt: &Cdt) -> usize {
-    cdt.obtuse_iter().filter(|&t| !superseded(cdt, t)).count()
+    cdt.obtuse_slice()
+        .iter()
+        .filter(|&&t| !superseded(cdt, t))
+        .count()
 }
 
 /// Non-superseded obtuse region triangles among `ts` (ids may be dead or out of range).

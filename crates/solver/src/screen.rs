@@ -69,7 +69,10 @@ pub(crate) fn tri_disk(cdt: &Cdt, t: TriId) -> Option<Disk> {
 
 /// Circumdisks (f64 centre and squared radius) of the obtuse region triangles.
 pub(crate) fn obtuse_disks(cdt: &Cdt) -> Vec<Disk> {
-    cdt.obtuse_iter().filter_map(|t| tri_disk(cdt, t)).collect()
+    cdt.obtuse_triangles()
+        .into_iter()
+        .filter_map(|t| tri_disk(cdt, t))
+        .collect()
 }
 
 /// `(x, y)` lies in every disk (closed, with the slack of [`in_all_disks`]).

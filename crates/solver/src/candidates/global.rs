@@ -196,7 +196,7 @@ fn crossings(a: Disk, b: Disk) -> Vec<(f64, f64)> {
 /// Circumdisks of the obtuse region triangles and of the region triangles next to them.
 fn arrangement_disks(cdt: &Cdt) -> Vec<Disk> {
     let mut tris: Vec<TriId> = Vec::new();
-    for t in cdt.obtuse_iter() {
+    for t in cdt.obtuse_triangles() {
         tris.push(t);
         for i in 0..3u8 {
             if let Some(n) = cdt.neighbor(t, i)

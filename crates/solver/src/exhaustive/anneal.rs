@@ -449,7 +449,7 @@ fn on_segment_at(a: &Point, b: &Point, t: f64) -> Point {
 fn forced_feet(cdt: &mut Cdt, cap: usize) -> usize {
     let mut added = 0;
     while added < cap {
-        let foot = cdt.obtuse_iter().find_map(|t| {
+        let foot = cdt.obtuse_triangles().into_iter().find_map(|t| {
             let c = cdt.obtuse_corner(t)?;
             if !cdt.is_constrained(t, c) {
                 return None;
@@ -471,7 +471,7 @@ fn forced_feet(cdt: &mut Cdt, cap: usize) -> usize {
 /// have one, and the CDT indexes them).
 fn angle_excess(cdt: &Cdt) -> f64 {
     let mut e = 0.0;
-    for t in cdt.obtuse_iter() {
+    for t in cdt.obtuse_triangles() {
         let [a, b, c] = cdt.triangle_points(t).map(|p| p.to_f64());
         for (p, q, r) in [(a, b, c), (b, c, a), (c, a, b)] {
             let u = (q.0 - p.0, q.1 - p.1);

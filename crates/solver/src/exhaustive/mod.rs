@@ -115,7 +115,11 @@ pub struct Search {
 /// greedy set of obtuse triangles with pairwise disjoint closed circumdisks, smallest disks
 /// first.
 pub fn insertion_lower_bound(cdt: &Cdt) -> usize {
-    let mut disks: Vec<Disk> = cdt.obtuse_iter().filter_map(|t| tri_disk(cdt, t)).collect();
+    let mut disks: Vec<Disk> = cdt
+        .obtuse_triangles()
+        .into_iter()
+        .filter_map(|t| tri_disk(cdt, t))
+        .collect();
     // A degenerate obtuse triangle has no disk; it still needs a point.
     let degenerate = cdt.obtuse_count() - disks.len();
     disks.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -270,8 +274,9 @@ impl Search {
             Vec::new()
         };
         let mut obtuse: Vec<(f64, TriId)> = cdt
-            .obtuse_iter()
-            .map(|t| (tri_disk(cdt, t).map_or(f64::INFINITY, |d| d.1), t))
+            .obtuse_slice()
+            .iter()
+            .map(|&t| (tri_disk(cdt, t).map_or(f64::INFINITY, |d| d.1), t))
             .collect();
         obtuse.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let all: Vec<TriId> = obtuse.iter().map(|o| o.1).collect();
