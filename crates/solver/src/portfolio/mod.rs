@@ -12,7 +12,8 @@
 //!   removal from `B`); it then restarts (a warm start with a fresh seed derived from its
 //!   own) from an accepted crossover result, which has fewer points than `B`, or else from
 //!   `B` itself (on small instances the session adopts it in place and keeps its schedule,
-//!   [`Session::adopt`](crate::Session::adopt)). Crossovers use at most a quarter of the next round (wall-clock runs);
+//!   [`Session::adopt`](crate::Session::adopt)). Crossovers use at most a quarter of the
+//!   next round (wall-clock runs);
 //! - workers as good as `B` continue.
 //!
 //! Exchange passes [`Solution`] values only (no shared state), so the same scheme works
