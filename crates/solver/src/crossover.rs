@@ -143,14 +143,28 @@ pub fn crossover_until(
     options: &CrossoverOptions,
     stop: &dyn Fn() -> bool,
 ) -> CrossoverOutcome {
-    let mut out = CrossoverOutcome::default();
     let Ok(base) = Cdt::new(
         instance.points.clone(),
         &instance.boundary,
         &instance.constraints,
     ) else {
-        return out;
+        return CrossoverOutcome::default();
     };
+    crossover_on(instance, &base, b, j, rng, options, stop)
+}
+
+/// [`crossover_until`] on `base`, the CDT of `instance` alone (callers that cross many
+/// times build it once).
+pub(crate) fn crossover_on(
+    instance: &Instance,
+    base: &Cdt,
+    b: &Solution,
+    j: Option<&Solution>,
+    rng: &mut dyn RngCore,
+    options: &CrossoverOptions,
+    stop: &dyn Fn() -> bool,
+) -> CrossoverOutcome {
+    let mut out = CrossoverOutcome::default();
     let b_count = b.steiner.len();
     for _ in 0..options.tries {
         if stop() {
@@ -184,7 +198,7 @@ pub fn crossover_until(
             }
             points.extend(from_j.into_iter().cloned());
         }
-        let cdt = build(instance, &base, &points);
+        let cdt = build(instance, base, &points);
         let Ok(mut engine) = Engine::from_cdt(instance, rng.next_u64(), cdt) else {
             continue;
         };

@@ -19,6 +19,11 @@
 //!   still non-obtuse with fewer (plateau moves: as many) points; coordinate polish
 //!   (`polish`) between rounds.
 //!
+//! Around the engine, a session on at most 20 points runs the small-instance schedule
+//! (`exhaustive::SmallDriver`: short restarts, position annealing), and one of 21-100
+//! points the disk rebuilds (`rebuild`: destroy and repair with a whole engine once the
+//! engine's own moves stall).
+//!
 //! Modules by concept: `candidates` (where a point might go), `snap` (simple rationals),
 //! `screen` (float pre-tests), `geom` (exact constructions), `cost` (the move cost),
 //! `warm_start` (solution ↔ CDT), `meta`, `rng`. [`Session::history`] is the anytime curve
@@ -50,6 +55,7 @@ mod moves;
 mod ortho;
 mod polish;
 pub mod portfolio;
+mod rebuild;
 mod rect;
 mod rng;
 mod screen;
@@ -186,6 +192,8 @@ pub struct Session {
     warm_start: Option<usize>,
     /// The small-instance schedule (see [`exhaustive::SMALL_SESSION_MAX_POINTS`]).
     small: Option<exhaustive::SmallDriver>,
+    /// The disk rebuilds of instances of 21-100 points (see [`rebuild`]).
+    rebuild: Option<rebuild::RebuildLane>,
 }
 
 impl Session {
@@ -197,8 +205,7 @@ impl Session {
                 uid: instance.uid.clone(),
                 source,
             })?;
-        let small = exhaustive::SmallDriver::for_instance(instance, options.seed);
-        Ok(Session::with_engine(engine, options, None, small))
+        Ok(Session::with_engine(instance, engine, options, None))
     }
 
     /// Starts a session from an existing solution of `instance` (ours or anyone's): the
@@ -222,21 +229,24 @@ impl Session {
                 source,
             }
         })?;
-        let small = exhaustive::SmallDriver::for_instance(instance, options.seed);
         Ok(Session::with_engine(
+            instance,
             engine,
             options,
             Some(solution.steiner.len()),
-            small,
         ))
     }
 
+    /// A session around `engine`: small instances get the small-instance schedule, those of
+    /// 21-100 points the disk rebuilds.
     fn with_engine(
+        instance: &Instance,
         engine: Engine,
         options: SolverOptions,
         warm_start: Option<usize>,
-        small: Option<exhaustive::SmallDriver>,
     ) -> Session {
+        let small = exhaustive::SmallDriver::for_instance(instance, options.seed);
+        let rebuild = rebuild::RebuildLane::for_instance(instance, options.seed);
         let mut s = Session {
             engine,
             options,
@@ -246,6 +256,7 @@ impl Session {
             history: Vec::new(),
             warm_start,
             small,
+            rebuild,
         };
         if s.engine.obtuse() == 0 {
             s.first_feasible_ms = Some(0.0);
@@ -281,16 +292,19 @@ impl Session {
 
     /// Steps done (over all engines of a small-instance search).
     fn steps(&self) -> u64 {
-        self.engine.steps() + self.small.as_ref().map_or(0, |d| d.steps())
+        self.engine.steps()
+            + self.small.as_ref().map_or(0, |d| d.steps())
+            + self.rebuild.as_ref().map_or(0, |r| r.steps())
     }
 
     /// The best non-obtuse count: the engine's or the small-instance search's.
     fn best_feasible_steiner(&self) -> Option<usize> {
-        let e = self.engine.best_feasible_steiner();
-        match self.small.as_ref().and_then(|d| d.best_steiner()) {
-            Some(d) => Some(e.map_or(d, |e| e.min(d))),
-            None => e,
-        }
+        self.engine
+            .best_feasible_steiner()
+            .into_iter()
+            .chain(self.small.as_ref().and_then(|d| d.best_steiner()))
+            .chain(self.rebuild.as_ref().and_then(|r| r.best()).map(|b| b.0))
+            .min()
     }
 
     fn budget_left(&self) -> bool {
@@ -298,17 +312,32 @@ impl Session {
             && self.options.max_steps.is_none_or(|m| self.steps() < m)
             // The small-instance schedule restarts and anneals on after the main engine
             // finished; nothing beats 0 points.
-            && match &self.small {
-                Some(d) => self.best_feasible_steiner() != Some(0) && !d.exhausted(&self.engine),
-                None => !self.engine.finished(),
+            && match (&self.small, &self.rebuild) {
+                (Some(d), _) => self.best_feasible_steiner() != Some(0) && !d.exhausted(&self.engine),
+                // Rebuilds go on after the engine finished while a disk can hold 3 points.
+                (None, Some(_)) => {
+                    !self.engine.finished() || self.best_feasible_steiner().is_some_and(|b| b >= 3)
+                }
+                (None, None) => !self.engine.finished(),
             }
     }
 
-    /// One unit of work: the small-instance search's on small instances, else the engine's.
+    /// One unit of work: the small-instance search's on small instances, else the engine's
+    /// or a disk rebuild's.
     fn advance(&mut self) {
-        match self.small.as_mut() {
-            Some(d) => d.step(&mut self.engine),
-            None => self.engine.step(),
+        let total = self.steps();
+        if let Some(r) = self.rebuild.as_mut()
+            && r.due(&self.engine, total)
+        {
+            let left = self
+                .options
+                .max_steps
+                .map_or(u64::MAX, |m| m.saturating_sub(total));
+            r.step(&mut self.engine, left);
+        } else if let Some(d) = self.small.as_mut() {
+            d.step(&mut self.engine);
+        } else {
+            self.engine.step();
         }
     }
 
@@ -421,7 +450,15 @@ impl Session {
         let small = self
             .small
             .as_ref()
-            .and_then(|d| Some((d.best_steiner()?, d.best_solution()?)));
+            .and_then(|d| Some((d.best_steiner()?, d.best_solution()?)))
+            .into_iter()
+            .chain(
+                self.rebuild
+                    .as_ref()
+                    .and_then(|r| r.best())
+                    .map(|(k, s)| (*k, s)),
+            )
+            .min_by_key(|b| b.0);
         let mut sol = match (small, self.engine.best_feasible_steiner()) {
             (Some((k, s)), e) if e.is_none_or(|e| k < e) => s.clone(),
             _ => self.engine.best_solution()?,

@@ -1,0 +1,196 @@
+//! Owns the disk-rebuild lane of sessions of 21-100 points: destroy and repair with the
+//! whole engine.
+//!
+//! Phase B's moves re-solve a hole with at most a few new points chosen by its own
+//! candidate searches, so a state can be a local optimum for all of them and stay there
+//! for the rest of the budget (on many challenge instances the last improvement of a 60 s
+//! run came in its first second). A *rebuild* removes every Steiner point in a random disk
+//! (a pure-removal [`crossover`](crate::crossover): centred at a Steiner point, through
+//! another, holding at least 3 of them), rebuilds the exact CDT and repairs it with a
+//! fresh engine: its construction, then a short run of its improver. That reaches
+//! configurations no single move does.
+//!
+//! The lane walks on its own solution: a rebuild with fewer points, or now and then with as
+//! many (the crossover's plateau probability), replaces it. A rebuild with fewer points
+//! than the main engine's best also becomes the main engine's start (warm start), and a
+//! better best of the main engine becomes the walk's. Everything is drawn from the seed
+//! and counted in engine steps, so a seed and a step budget reproduce a run.
+
+use nonobtuse_cdt::Cdt;
+use nonobtuse_model::{Instance, Solution};
+use rand_core::SeedableRng;
+use rand_pcg::Pcg64;
+
+use crate::Engine;
+use crate::crossover::{CrossoverOptions, crossover_on};
+use crate::warm_start::cdt_from_solution;
+
+/// Improvement steps a rebuild runs after its repair.
+const IMPROVE_STEPS: u64 = 200;
+
+/// Share of the steps that go to rebuilds while the lane is open (numerator, denominator).
+const SHARE: (u64, u64) = (1, 2);
+
+/// Session steps without a new best of the main engine before the lane opens. Phase B's
+/// improvements come in bursts; a rebuild is worth its time once they stop. Measured on 42
+/// challenge instances above 20 points at 60 s CPU against the same lane open from the first
+/// non-obtuse state (README, "Disk rebuilds").
+const STALL_STEPS: u64 = 4000;
+
+/// Largest input with rebuilds. Above it (the challenge's 150 and 250 points) the engine
+/// still improves through a 60 s budget and the lane cost as much as it gained (15 such
+/// instances: 4 points fewer on four, 12 more on four).
+pub(crate) const REBUILD_MAX_POINTS: usize = 100;
+
+/// The disk-rebuild lane of a [`Session`](crate::Session) (see the module docs).
+pub(crate) struct RebuildLane {
+    instance: Instance,
+    /// The CDT of the input alone, which every rebuild starts from.
+    base: Cdt,
+    rng: Pcg64,
+    seed: u64,
+    /// The walk's solution and its count.
+    walk: Option<(usize, Solution)>,
+    /// The best solution the lane found that the main engine could not take over.
+    best: Option<(usize, Solution)>,
+    /// Engine steps of the rebuilds so far.
+    steps: u64,
+    /// Steps of main engines retired by takeovers.
+    retired: u64,
+    /// Takeovers so far (their engines' seeds' index).
+    takeovers: u64,
+    /// The main engine's best count when last seen, and the session step it changed.
+    seen: (Option<usize>, u64),
+    /// The session's step count at the last [`RebuildLane::due`].
+    last_total: Option<u64>,
+    /// Session steps while the lane was open: [`SHARE`] of them are the lane's.
+    open: u64,
+}
+
+impl RebuildLane {
+    /// A lane for `instance` (more than 20 and at most [`REBUILD_MAX_POINTS`] points),
+    /// seeded; `None` for other sizes or if its CDT cannot be built.
+    pub(crate) fn for_instance(instance: &Instance, seed: u64) -> Option<RebuildLane> {
+        let n = instance.points.len();
+        if n <= crate::exhaustive::SMALL_SESSION_MAX_POINTS || n > REBUILD_MAX_POINTS {
+            return None;
+        }
+        let base = Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        )
+        .ok()?;
+        Some(RebuildLane {
+            instance: instance.clone(),
+            base,
+            rng: Pcg64::seed_from_u64(seed ^ 0x2545_f491_4f6c_dd1d),
+            seed,
+            walk: None,
+            best: None,
+            steps: 0,
+            retired: 0,
+            takeovers: 0,
+            seen: (None, 0),
+            last_total: None,
+            open: 0,
+        })
+    }
+
+    /// Steps done outside the current main engine.
+    pub(crate) fn steps(&self) -> u64 {
+        self.steps + self.retired
+    }
+
+    /// The best solution the lane holds beyond the main engine's, with its count.
+    pub(crate) fn best(&self) -> Option<&(usize, Solution)> {
+        self.best.as_ref()
+    }
+
+    /// Whether the next session step (`total` done so far) is the lane's. The lane is open
+    /// once the main engine has a non-obtuse state and has not improved it for
+    /// [`STALL_STEPS`]; while open it takes [`SHARE`] of the steps (all once the engine
+    /// finished). Only steps and counts enter, so the schedule is deterministic.
+    pub(crate) fn due(&mut self, engine: &Engine, total: u64) -> bool {
+        let best = engine.best_feasible_steiner();
+        if best != self.seen.0 {
+            self.seen = (best, total);
+        }
+        let delta = total - self.last_total.unwrap_or(total);
+        self.last_total = Some(total);
+        if best.is_none() || total - self.seen.1 < STALL_STEPS {
+            return false;
+        }
+        self.open += delta;
+        engine.finished() || self.steps * SHARE.1 < SHARE.0 * self.open
+    }
+
+    /// One rebuild from the walk's solution (re-synced to the main engine's best first if
+    /// that is better), of at most `left` steps (the session's step budget left). At least
+    /// one step is counted, so a step budget runs out.
+    pub(crate) fn step(&mut self, engine: &mut Engine, left: u64) {
+        let engine_best = engine.best_feasible_steiner();
+        if let Some(k) = engine_best
+            && self.walk.as_ref().is_none_or(|w| k < w.0)
+            && let Some(sol) = engine.best_solution()
+        {
+            self.walk = Some((k, sol));
+        }
+        let Some((count, walk)) = &self.walk else {
+            self.steps += 1;
+            return;
+        };
+        let asked = std::cell::Cell::new(0u64);
+        let options = CrossoverOptions {
+            tries: 1,
+            improve_steps: IMPROVE_STEPS,
+            ..CrossoverOptions::default()
+        };
+        let out = crossover_on(
+            &self.instance,
+            &self.base,
+            walk,
+            None,
+            &mut self.rng,
+            &options,
+            // Asked once before each engine step of the repair and the improvement.
+            &|| {
+                asked.set(asked.get() + 1);
+                asked.get() > left
+            },
+        );
+        self.steps += out.steps.max(1);
+        let Some(found) = out.accepted else {
+            return;
+        };
+        let k = found.steiner.len();
+        let count = *count;
+        self.walk = Some((k, found.clone()));
+        if k < count && engine_best.is_none_or(|b| k < b) {
+            self.take_over(engine, k, found);
+        }
+    }
+
+    /// Makes `found` (with `k` points, fewer than the main engine's best) the main engine's
+    /// start; if no engine can be built from it, the lane keeps it as its best.
+    fn take_over(&mut self, engine: &mut Engine, k: usize, found: Solution) {
+        self.takeovers += 1;
+        let seed = self
+            .seed
+            .wrapping_add(self.takeovers.wrapping_mul(0xd1b5_4a32_d192_ed03));
+        let started = cdt_from_solution(&self.instance, &found)
+            .ok()
+            .and_then(|cdt| Engine::from_cdt(&self.instance, seed, cdt).ok());
+        match started {
+            Some(e) if e.best_feasible_steiner() == Some(k) => {
+                self.retired += engine.steps();
+                *engine = e;
+            }
+            _ => {
+                if self.best.as_ref().is_none_or(|b| k < b.0) {
+                    self.best = Some((k, found));
+                }
+            }
+        }
+    }
+}
