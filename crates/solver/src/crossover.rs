@@ -154,7 +154,8 @@ pub fn crossover_until(
 }
 
 /// [`crossover_until`] on `base`, the CDT of `instance` alone (callers that cross many
-/// times build it once).
+/// times build it once). `stop()` is asked before each try and before each engine step, so
+/// a caller can cap the steps (the rebuild lane keeps a step budget exact that way).
 pub(crate) fn crossover_on(
     instance: &Instance,
     base: &Cdt,
