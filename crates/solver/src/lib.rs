@@ -217,18 +217,7 @@ impl Session {
         options: SolverOptions,
     ) -> Result<Session, SolverError> {
         validate(instance)?;
-        let start = warm_start::cdt_from_solution(instance, solution).map_err(|source| {
-            SolverError::BadStart {
-                uid: instance.uid.clone(),
-                source,
-            }
-        })?;
-        let engine = Engine::from_cdt(instance, options.seed, start).map_err(|source| {
-            SolverError::Triangulation {
-                uid: instance.uid.clone(),
-                source,
-            }
-        })?;
+        let engine = Engine::from_solution(instance, options.seed, solution)?;
         Ok(Session::with_engine(
             instance,
             engine,

@@ -23,7 +23,6 @@ use rand_pcg::Pcg64;
 
 use crate::Engine;
 use crate::crossover::{CrossoverOptions, crossover_on};
-use crate::warm_start::cdt_from_solution;
 
 /// Improvement steps a rebuild runs after its repair.
 const IMPROVE_STEPS: u64 = 200;
@@ -178,11 +177,8 @@ impl RebuildLane {
         let seed = self
             .seed
             .wrapping_add(self.takeovers.wrapping_mul(0xd1b5_4a32_d192_ed03));
-        let started = cdt_from_solution(&self.instance, &found)
-            .ok()
-            .and_then(|cdt| Engine::from_cdt(&self.instance, seed, cdt).ok());
-        match started {
-            Some(e) if e.best_feasible_steiner() == Some(k) => {
+        match Engine::from_solution(&self.instance, seed, &found) {
+            Ok(e) if e.best_feasible_steiner() == Some(k) => {
                 self.retired += engine.steps();
                 *engine = e;
             }

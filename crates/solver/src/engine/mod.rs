@@ -27,8 +27,8 @@ use crate::ortho::is_axis_parallel;
 use crate::rect::rectangle_points;
 use crate::rng::Seeded;
 use crate::strategy::{CONSTRUCTION_CANDIDATES, Strategy};
-use crate::warm_start::solution_from_cdt;
-use crate::{Phase, Snapshot};
+use crate::warm_start::{cdt_from_solution, solution_from_cdt};
+use crate::{Phase, Snapshot, SolverError};
 use best::{Best, solution_of};
 
 /// Returns to an attempt's best state before a full restart.
@@ -159,6 +159,20 @@ impl Engine {
     /// improvement otherwise. Restarts still go back to the plain CDT of the input.
     pub fn from_cdt(instance: &Instance, seed: u64, start: Cdt) -> Result<Engine, CdtError> {
         Engine::start(instance, seed, Some(start))
+    }
+
+    /// [`Engine::from_cdt`] from a solution of `instance` (ours or anyone's); errors say
+    /// what is wrong with it and where.
+    pub fn from_solution(
+        instance: &Instance,
+        seed: u64,
+        solution: &Solution,
+    ) -> Result<Engine, SolverError> {
+        let uid = || instance.uid.clone();
+        let start = cdt_from_solution(instance, solution)
+            .map_err(|source| SolverError::BadStart { uid: uid(), source })?;
+        Engine::from_cdt(instance, seed, start)
+            .map_err(|source| SolverError::Triangulation { uid: uid(), source })
     }
 
     fn start(instance: &Instance, seed: u64, start: Option<Cdt>) -> Result<Engine, CdtError> {

@@ -360,10 +360,7 @@ impl SmallDriver {
     /// (its tick, the short restart in progress, the annealing) goes on. False, and nothing
     /// changes, if `start` does not fit the instance.
     pub(crate) fn adopt(&mut self, engine: &mut Engine, start: &Solution, seed: u64) -> bool {
-        let Ok(cdt) = cdt_from_solution(&self.instance, start) else {
-            return false;
-        };
-        let Ok(e) = Engine::from_cdt(&self.instance, seed, cdt) else {
+        let Ok(e) = Engine::from_solution(&self.instance, seed, start) else {
             return false;
         };
         self.retired += engine.steps();
