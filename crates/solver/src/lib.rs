@@ -20,9 +20,9 @@
 //!   (`polish`) between rounds.
 //!
 //! Around the engine, a session on at most 20 points runs the small-instance schedule
-//! (`exhaustive::SmallDriver`: short restarts, position annealing), and one of 21-100
-//! points the disk rebuilds (`rebuild`: destroy and repair with a whole engine once the
-//! engine's own moves stall).
+//! (`exhaustive::SmallDriver`: short restarts, position annealing), and every session on
+//! at most 100 points the disk rebuilds (`rebuild`: destroy and repair with a whole engine
+//! once the engine's own moves stall).
 //!
 //! Modules by concept: `candidates` (where a point might go), `snap` (simple rationals),
 //! `screen` (float pre-tests), `geom` (exact constructions), `cost` (the move cost),
@@ -192,7 +192,7 @@ pub struct Session {
     warm_start: Option<usize>,
     /// The small-instance schedule (see [`exhaustive::SMALL_SESSION_MAX_POINTS`]).
     small: Option<exhaustive::SmallDriver>,
-    /// The disk rebuilds of instances of 21-100 points (see [`rebuild`]).
+    /// The disk rebuilds of instances of at most 100 points (see [`rebuild`]).
     rebuild: Option<rebuild::RebuildLane>,
 }
 
@@ -226,8 +226,8 @@ impl Session {
         ))
     }
 
-    /// A session around `engine`: small instances get the small-instance schedule, those of
-    /// 21-100 points the disk rebuilds.
+    /// A session around `engine`: small instances get the small-instance schedule, and all
+    /// of at most 100 points the disk rebuilds.
     fn with_engine(
         instance: &Instance,
         engine: Engine,

@@ -1,5 +1,5 @@
-//! Owns the disk-rebuild lane of sessions of 21-100 points: destroy and repair with the
-//! whole engine.
+//! Owns the disk-rebuild lane of sessions of at most 100 points: destroy and repair with
+//! the whole engine.
 //!
 //! Phase B's moves re-solve a hole with at most a few new points chosen by its own
 //! candidate searches, so a state can be a local optimum for all of them and stay there
@@ -14,7 +14,9 @@
 //! many (the crossover's plateau probability), replaces it. A rebuild with fewer points
 //! than the main engine's best also becomes the main engine's start (warm start), and a
 //! better best of the main engine becomes the walk's. Everything is drawn from the seed
-//! and counted in engine steps, so a seed and a step budget reproduce a run.
+//! and counted in engine steps, so a seed and a step budget reproduce a run. In a session
+//! of at most 20 points the lane runs beside the small-instance schedule
+//! ([`SmallDriver`](crate::exhaustive::SmallDriver)) with a smaller share.
 
 use nonobtuse_cdt::Cdt;
 use nonobtuse_model::{Instance, Solution};
@@ -30,6 +32,12 @@ const IMPROVE_STEPS: u64 = 200;
 /// Share of the steps that go to rebuilds while the lane is open (numerator, denominator).
 const SHARE: (u64, u64) = (1, 2);
 
+/// [`SHARE`] in sessions of at most 20 points, where the small-instance schedule's short
+/// restarts and annealing already take half of the steps. Measured with `solve --steps
+/// 16000`, seeds 1-16 of `bench/small-near-set.txt`: Σ 3,630 → 3,604, runs at the best
+/// known 59 → 67 of 224 (README, "Disk rebuilds").
+const SMALL_SHARE: (u64, u64) = (1, 4);
+
 /// Session steps without a new best of the main engine before the lane opens. Phase B's
 /// improvements come in bursts; a rebuild is worth its time once they stop. Measured on 42
 /// challenge instances above 20 points at 60 s CPU against the same lane open from the first
@@ -38,7 +46,8 @@ const STALL_STEPS: u64 = 4000;
 
 /// Largest input with rebuilds. Above it (the challenge's 150 and 250 points) the engine
 /// still improves through a 60 s budget and the lane cost as much as it gained (15 such
-/// instances: 4 points fewer on four, 12 more on four).
+/// instances: 4 points fewer on four, 12 more on four). A longer wait there, 60 steps per
+/// input point, did not help: 1,493 → 1,499 on 18 of them (README, "Disk rebuilds").
 pub(crate) const REBUILD_MAX_POINTS: usize = 100;
 
 /// The disk-rebuild lane of a [`Session`](crate::Session) (see the module docs).
@@ -62,18 +71,23 @@ pub(crate) struct RebuildLane {
     seen: (Option<usize>, u64),
     /// The session's step count at the last [`RebuildLane::due`].
     last_total: Option<u64>,
-    /// Session steps while the lane was open: [`SHARE`] of them are the lane's.
+    /// Session steps while the lane was open: `share` of them are the lane's.
     open: u64,
+    /// [`SHARE`], or [`SMALL_SHARE`] in a small session.
+    share: (u64, u64),
+    /// A small session: its schedule, not the lane, gets the steps of a finished engine.
+    small: bool,
 }
 
 impl RebuildLane {
-    /// A lane for `instance` (more than 20 and at most [`REBUILD_MAX_POINTS`] points),
-    /// seeded; `None` for other sizes or if its CDT cannot be built.
+    /// A lane for `instance` (at most [`REBUILD_MAX_POINTS`] points), seeded; `None` for
+    /// larger ones or if its CDT cannot be built.
     pub(crate) fn for_instance(instance: &Instance, seed: u64) -> Option<RebuildLane> {
         let n = instance.points.len();
-        if n <= crate::exhaustive::SMALL_SESSION_MAX_POINTS || n > REBUILD_MAX_POINTS {
+        if n > REBUILD_MAX_POINTS {
             return None;
         }
+        let small = n <= crate::exhaustive::SMALL_SESSION_MAX_POINTS;
         let base = Cdt::new(
             instance.points.clone(),
             &instance.boundary,
@@ -93,6 +107,8 @@ impl RebuildLane {
             seen: (None, 0),
             last_total: None,
             open: 0,
+            share: if small { SMALL_SHARE } else { SHARE },
+            small,
         })
     }
 
@@ -108,8 +124,9 @@ impl RebuildLane {
 
     /// Whether the next session step (`total` done so far) is the lane's. The lane is open
     /// once the main engine has a non-obtuse state and has not improved it for
-    /// [`STALL_STEPS`]; while open it takes [`SHARE`] of the steps (all once the engine
-    /// finished). Only steps and counts enter, so the schedule is deterministic.
+    /// [`STALL_STEPS`]; while open it takes its share of the steps (all once the engine
+    /// finished, outside small sessions). Only steps and counts enter, so the schedule is
+    /// deterministic.
     pub(crate) fn due(&mut self, engine: &Engine, total: u64) -> bool {
         let best = engine.best_feasible_steiner();
         if best != self.seen.0 {
@@ -121,7 +138,7 @@ impl RebuildLane {
             return false;
         }
         self.open += delta;
-        engine.finished() || self.steps * SHARE.1 < SHARE.0 * self.open
+        (engine.finished() && !self.small) || self.steps * self.share.1 < self.share.0 * self.open
     }
 
     /// One rebuild from the walk's solution (re-synced to the main engine's best first if
@@ -188,5 +205,39 @@ impl RebuildLane {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::engine::tests::challenge;
+    use crate::{Session, SolverOptions};
+
+    /// Best count of a session on `uid` after `steps` steps with `seed`, with or without
+    /// its rebuild lane.
+    fn best_after(uid: &str, seed: u64, steps: u64, lane: bool) -> Option<usize> {
+        let options = SolverOptions {
+            seed,
+            time_limit_ms: f64::INFINITY,
+            max_steps: Some(steps),
+        };
+        let mut s = Session::new(&challenge(uid), options).unwrap();
+        assert!(s.rebuild.is_some(), "{uid} has no rebuild lane");
+        if !lane {
+            s.rebuild = None;
+        }
+        while !s.step_units(500).done {}
+        s.progress().best_steiner
+    }
+
+    /// A small session gets a rebuild lane beside its schedule of restarts and annealing,
+    /// and it pays: on `simple-polygon-exterior-20_20_1e719235` (20 points, best known 19),
+    /// seed 4 stays at 23 points for 8,000 steps without the lane and gets lower with it.
+    #[test]
+    fn a_small_session_gains_from_its_rebuilds() {
+        const UID: &str = "simple-polygon-exterior-20_20_1e719235";
+        assert_eq!(best_after(UID, 4, 8_000, false), Some(23));
+        let with = best_after(UID, 4, 8_000, true).expect("non-obtuse");
+        assert!(with < 23, "with the lane: {with}");
     }
 }

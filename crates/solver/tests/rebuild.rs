@@ -1,4 +1,4 @@
-//! Disk rebuilds in sessions of 21-100 points (`rebuild::RebuildLane`): destroy and repair
+//! Disk rebuilds in sessions of at most 100 points (`rebuild::RebuildLane`): destroy and repair
 //! with the whole engine reaches states that the engine's own Phase B moves no longer find.
 
 mod common;

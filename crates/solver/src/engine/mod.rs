@@ -11,7 +11,7 @@ mod best;
 mod greedy;
 mod stall;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 use nonobtuse_cdt::{Cdt, CdtError, TriId, VertexId};
 use nonobtuse_exact::Point;

@@ -38,7 +38,8 @@ fn lepp_follows_the_path_to_the_terminal_pair() {
     assert!((x - 10.0).abs() <= 20.0 / 64.0);
 }
 
-fn challenge(uid: &str) -> Instance {
+/// A challenge instance from the test fixtures (for the crate's unit tests).
+pub(crate) fn challenge(uid: &str) -> Instance {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../tests/fixtures/challenge")
         .join(format!("{uid}.instance.json"));
