@@ -129,42 +129,38 @@ pub fn crossover(
     rng: &mut dyn RngCore,
     options: &CrossoverOptions,
 ) -> CrossoverOutcome {
-    crossover_until(instance, b, j, rng, options, &|| false)
+    crossover_until(instance, None, b, j, rng, options, &|| false)
 }
 
-/// [`crossover`] that gives up (returning what it has) as soon as `stop()` says so; it is
-/// asked between repair steps (for wall-clock budgets; a run that never stops is
-/// deterministic).
+/// [`crossover`] that gives up (returning what it has) as soon as `stop()` says so, on
+/// `base`, the CDT of `instance` alone, if the caller has it (callers that cross many times
+/// build it once; `None` builds it here). `stop()` is asked before each try and before each
+/// engine step, so a caller can cap the steps (the rebuild lane keeps a step budget exact
+/// that way); a run that never stops is deterministic.
 pub fn crossover_until(
     instance: &Instance,
+    base: Option<&Cdt>,
     b: &Solution,
     j: Option<&Solution>,
     rng: &mut dyn RngCore,
     options: &CrossoverOptions,
     stop: &dyn Fn() -> bool,
 ) -> CrossoverOutcome {
-    let Ok(base) = Cdt::new(
-        instance.points.clone(),
-        &instance.boundary,
-        &instance.constraints,
-    ) else {
-        return CrossoverOutcome::default();
+    let built;
+    let base = match base {
+        Some(base) => base,
+        None => match Cdt::new(
+            instance.points.clone(),
+            &instance.boundary,
+            &instance.constraints,
+        ) {
+            Ok(cdt) => {
+                built = cdt;
+                &built
+            }
+            Err(_) => return CrossoverOutcome::default(),
+        },
     };
-    crossover_on(instance, &base, b, j, rng, options, stop)
-}
-
-/// [`crossover_until`] on `base`, the CDT of `instance` alone (callers that cross many
-/// times build it once). `stop()` is asked before each try and before each engine step, so
-/// a caller can cap the steps (the rebuild lane keeps a step budget exact that way).
-pub(crate) fn crossover_on(
-    instance: &Instance,
-    base: &Cdt,
-    b: &Solution,
-    j: Option<&Solution>,
-    rng: &mut dyn RngCore,
-    options: &CrossoverOptions,
-    stop: &dyn Fn() -> bool,
-) -> CrossoverOutcome {
     let mut out = CrossoverOutcome::default();
     let b_count = b.steiner.len();
     for _ in 0..options.tries {

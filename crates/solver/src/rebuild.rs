@@ -24,7 +24,7 @@ use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
 
 use crate::Engine;
-use crate::crossover::{CrossoverOptions, crossover_on};
+use crate::crossover::{CrossoverOptions, crossover_until};
 
 /// Improvement steps a rebuild runs after its repair.
 const IMPROVE_STEPS: u64 = 200;
@@ -162,9 +162,9 @@ impl RebuildLane {
             improve_steps: IMPROVE_STEPS,
             ..CrossoverOptions::default()
         };
-        let out = crossover_on(
+        let out = crossover_until(
             &self.instance,
-            &self.base,
+            Some(&self.base),
             walk,
             None,
             &mut self.rng,

@@ -305,6 +305,7 @@ impl Worker {
                         let until = || stop() || clock.now_ms() >= stop_ms;
                         let out = crossover_until(
                             &self.instance,
+                            None,
                             &start,
                             j,
                             &mut self.rng,
