@@ -315,16 +315,17 @@ impl Session {
     /// or a disk rebuild's.
     fn advance(&mut self) {
         let total = self.steps();
-        if let Some(r) = self.rebuild.as_mut()
+        let left = self
+            .options
+            .max_steps
+            .map_or(u64::MAX, |m| m.saturating_sub(total));
+        if let Some(d) = self.small.as_mut() {
+            // The small-instance schedule gives the rebuilds the main engine's turns.
+            d.step(&mut self.engine, self.rebuild.as_mut(), total, left);
+        } else if let Some(r) = self.rebuild.as_mut()
             && r.due(&self.engine, total)
         {
-            let left = self
-                .options
-                .max_steps
-                .map_or(u64::MAX, |m| m.saturating_sub(total));
             r.step(&mut self.engine, left);
-        } else if let Some(d) = self.small.as_mut() {
-            d.step(&mut self.engine);
         } else {
             self.engine.step();
         }

@@ -15,8 +15,8 @@
 //! than the main engine's best also becomes the main engine's start (warm start), and a
 //! better best of the main engine becomes the walk's. Everything is drawn from the seed
 //! and counted in engine steps, so a seed and a step budget reproduce a run. In a session
-//! of at most 20 points the lane runs beside the small-instance schedule
-//! ([`SmallDriver`](crate::exhaustive::SmallDriver)) with a smaller share.
+//! of at most 20 points the lane takes turns of the main engine in the small-instance
+//! schedule ([`SmallDriver`](crate::exhaustive::SmallDriver)).
 
 use nonobtuse_cdt::Cdt;
 use nonobtuse_model::{Instance, Solution};
@@ -32,10 +32,11 @@ const IMPROVE_STEPS: u64 = 200;
 /// Share of the steps that go to rebuilds while the lane is open (numerator, denominator).
 const SHARE: (u64, u64) = (1, 2);
 
-/// [`SHARE`] in sessions of at most 20 points, where the small-instance schedule's short
-/// restarts and annealing already take half of the steps. Measured with `solve --steps
-/// 16000`, seeds 1-16 of `bench/small-near-set.txt`: Σ 3,630 → 3,604, runs at the best
-/// known 59 → 67 of 224 (README, "Disk rebuilds").
+/// [`SHARE`] in sessions of at most 20 points, where the lane only gets the main engine's
+/// turns of the small-instance schedule (half of them while open), so the short restarts
+/// and the annealing keep theirs. Measured with `solve --steps 16000`, seeds 1-16 of
+/// `bench/small-near-set.txt`: Σ 3,630 → 3,607, runs at the best known 59 → 63 of 224
+/// (README, "Disk rebuilds").
 const SMALL_SHARE: (u64, u64) = (1, 4);
 
 /// Session steps without a new best of the main engine before the lane opens. Phase B's
@@ -75,8 +76,6 @@ pub(crate) struct RebuildLane {
     open: u64,
     /// [`SHARE`], or [`SMALL_SHARE`] in a small session.
     share: (u64, u64),
-    /// A small session: its schedule, not the lane, gets the steps of a finished engine.
-    small: bool,
 }
 
 impl RebuildLane {
@@ -108,7 +107,6 @@ impl RebuildLane {
             last_total: None,
             open: 0,
             share: if small { SMALL_SHARE } else { SHARE },
-            small,
         })
     }
 
@@ -125,8 +123,7 @@ impl RebuildLane {
     /// Whether the next session step (`total` done so far) is the lane's. The lane is open
     /// once the main engine has a non-obtuse state and has not improved it for
     /// [`STALL_STEPS`]; while open it takes its share of the steps (all once the engine
-    /// finished, outside small sessions). Only steps and counts enter, so the schedule is
-    /// deterministic.
+    /// finished). Only steps and counts enter, so the schedule is deterministic.
     pub(crate) fn due(&mut self, engine: &Engine, total: u64) -> bool {
         let best = engine.best_feasible_steiner();
         if best != self.seen.0 {
@@ -138,13 +135,13 @@ impl RebuildLane {
             return false;
         }
         self.open += delta;
-        (engine.finished() && !self.small) || self.steps * self.share.1 < self.share.0 * self.open
+        engine.finished() || self.steps * self.share.1 < self.share.0 * self.open
     }
 
     /// One rebuild from the walk's solution (re-synced to the main engine's best first if
-    /// that is better), of at most `left` steps (the session's step budget left). At least
-    /// one step is counted, so a step budget runs out.
-    pub(crate) fn step(&mut self, engine: &mut Engine, left: u64) {
+    /// that is better), of at most `left` steps (the session's step budget left). Returns
+    /// the steps it counted, at least one, so a step budget runs out.
+    pub(crate) fn step(&mut self, engine: &mut Engine, left: u64) -> u64 {
         let engine_best = engine.best_feasible_steiner();
         if let Some(k) = engine_best
             && self.walk.as_ref().is_none_or(|w| k < w.0)
@@ -154,7 +151,7 @@ impl RebuildLane {
         }
         let Some((count, walk)) = &self.walk else {
             self.steps += 1;
-            return;
+            return 1;
         };
         let asked = std::cell::Cell::new(0u64);
         let options = CrossoverOptions {
@@ -175,9 +172,10 @@ impl RebuildLane {
                 asked.get() > left
             },
         );
-        self.steps += out.steps.max(1);
+        let spent = out.steps.max(1);
+        self.steps += spent;
         let Some(found) = out.accepted else {
-            return;
+            return spent;
         };
         let k = found.steiner.len();
         let count = *count;
@@ -185,6 +183,7 @@ impl RebuildLane {
         if k < count && engine_best.is_none_or(|b| k < b) {
             self.take_over(engine, k, found);
         }
+        spent
     }
 
     /// Makes `found` (with `k` points, fewer than the main engine's best) the main engine's

@@ -3,6 +3,7 @@
 //! instance runs (the main engine, short restarts and position annealing).
 
 use super::*;
+use crate::rebuild::RebuildLane;
 
 /// Settings of [`solve_small`]. All budgets are deterministic.
 #[derive(Debug, Clone, PartialEq)]
@@ -201,6 +202,8 @@ pub(crate) struct SmallDriver {
     fresh: Option<Engine>,
     /// Short restarts started so far (their seeds' index).
     fresh_runs: u64,
+    /// The main engine's turns a disk rebuild has used up.
+    rebuild_turns: u64,
 }
 
 impl SmallDriver {
@@ -225,6 +228,7 @@ impl SmallDriver {
             tick: 0,
             fresh: None,
             fresh_runs: 0,
+            rebuild_turns: 0,
         })
     }
 
@@ -253,10 +257,28 @@ impl SmallDriver {
     /// steps, and while nothing is non-obtuse, the main engine steps. A lane with nothing
     /// to do passes its step on: annealing needs a best of at least two points, and a
     /// finished main engine leaves its steps to the restarts.
-    pub(crate) fn step(&mut self, engine: &mut Engine) {
+    ///
+    /// The session's disk rebuilds (`rebuild`, `left`: the step budget left) take the main
+    /// engine's turns, and only those: they open when the main engine stalls, and the
+    /// restarts and the annealing keep their share of the steps. A rebuild of k steps uses
+    /// up the engine's next k turns.
+    pub(crate) fn step(
+        &mut self,
+        engine: &mut Engine,
+        rebuild: Option<&mut RebuildLane>,
+        total: u64,
+        left: u64,
+    ) {
         self.tick += 1;
         let best = self.best_count(engine);
         match self.lane(best, engine.finished()) {
+            Lane::Engine if self.rebuild_turns > 0 => self.rebuild_turns -= 1,
+            Lane::Engine
+                if let Some(r) = rebuild
+                    && r.due(engine, total) =>
+            {
+                self.rebuild_turns = r.step(engine, left) - 1;
+            }
             Lane::Engine => {
                 if engine.finished() {
                     // Count the step so a step budget runs out (see `exhausted`).
