@@ -279,14 +279,16 @@ impl Session {
         &self.options
     }
 
-    /// Steps done (over all engines of a small-instance search).
+    /// Steps done (over all engines: the main one, the small-instance schedule's and the
+    /// rebuilds').
     fn steps(&self) -> u64 {
         self.engine.steps()
             + self.small.as_ref().map_or(0, |d| d.steps())
             + self.rebuild.as_ref().map_or(0, |r| r.steps())
     }
 
-    /// The best non-obtuse count: the engine's or the small-instance search's.
+    /// The best non-obtuse count: the engine's, the small-instance schedule's or the
+    /// rebuild lane's.
     fn best_feasible_steiner(&self) -> Option<usize> {
         self.engine
             .best_feasible_steiner()
@@ -437,7 +439,8 @@ impl Session {
     /// The best solution so far: the non-obtuse one with the fewest Steiner points, or the
     /// state with the fewest obtuse triangles if none is non-obtuse yet.
     pub fn best_solution(&self) -> Option<Solution> {
-        let small = self
+        // The best held beside the main engine: the schedule's or the rebuild lane's.
+        let beside = self
             .small
             .as_ref()
             .and_then(|d| Some((d.best_steiner()?, d.best_solution()?)))
@@ -449,7 +452,7 @@ impl Session {
                     .map(|(k, s)| (*k, s)),
             )
             .min_by_key(|b| b.0);
-        let mut sol = match (small, self.engine.best_feasible_steiner()) {
+        let mut sol = match (beside, self.engine.best_feasible_steiner()) {
             (Some((k, s)), e) if e.is_none_or(|e| k < e) => s.clone(),
             _ => self.engine.best_solution()?,
         };
