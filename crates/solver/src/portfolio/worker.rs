@@ -4,6 +4,7 @@
 //! [`Portfolio`](super::Portfolio) drives the workers on threads; in the browser each web
 //! worker drives one through the wasm bindings.
 
+use nonobtuse_cdt::Cdt;
 use nonobtuse_model::{Instance, Solution};
 use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
@@ -40,6 +41,9 @@ pub struct Worker {
     crossover: bool,
     /// The worker's best non-obtuse solution (kept across restarts).
     best: Option<Solution>,
+    /// The CDT of the input alone, which every crossover starts from (built at the first
+    /// crossover, then reused).
+    base: Option<Cdt>,
 }
 
 impl Worker {
@@ -66,6 +70,7 @@ impl Worker {
             pending: Message::Continue,
             crossover: true,
             best: None,
+            base: None,
         };
         w.absorb(0.0, 0.0);
         Ok(w)
@@ -297,7 +302,17 @@ impl Worker {
             Message::Continue => {}
             Message::Adopt(b) => {
                 let mut start = b;
-                if self.crossover {
+                if self.crossover && self.base.is_none() {
+                    self.base = Cdt::new(
+                        self.instance.points.clone(),
+                        &self.instance.boundary,
+                        &self.instance.constraints,
+                    )
+                    .ok();
+                }
+                if self.crossover
+                    && let Some(base) = &self.base
+                {
                     let options = CrossoverOptions::default();
                     let own = self.best.clone().filter(|j| j.steiner != start.steiner);
                     let mut spent = 0;
@@ -305,7 +320,7 @@ impl Worker {
                         let until = || stop() || clock.now_ms() >= stop_ms;
                         let out = crossover_until(
                             &self.instance,
-                            None,
+                            Some(base),
                             &start,
                             j,
                             &mut self.rng,
