@@ -103,17 +103,48 @@ pub enum Location {
 
 /// A deterministic 64-bit hash of an exact point (the same for equal points in every run).
 pub fn point_hash(p: &Point) -> u64 {
-    use std::hash::{Hash, Hasher};
-    // SipHash with fixed zero keys: deterministic, unlike a RandomState hasher.
-    #[allow(deprecated)]
-    let mut h = std::hash::SipHasher::new();
+    use std::hash::Hash;
+    let mut h = WordHasher(0x243f_6a88_85a3_08d3);
     p.hash(&mut h);
-    let x = h.finish();
     // Final avalanche (splitmix64) so that XOR combinations stay well mixed.
-    let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = std::hash::Hasher::finish(&h).wrapping_add(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)
+}
+
+/// A multiply-rotate hasher over whole words with fixed constants: deterministic (unlike a
+/// `RandomState` hasher) and a few times cheaper than SipHash, which was 2% of a search's
+/// profile (every insertion and removal hashes its point for the Zobrist key). The hashes
+/// only key sets and equality checks, and [`point_hash`]'s avalanche mixes the result.
+struct WordHasher(u64);
+
+impl std::hash::Hasher for WordHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(26) ^ x).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    fn write_u8(&mut self, x: u8) {
+        self.write_u64(x as u64);
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(x as u64);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+    fn write_isize(&mut self, x: isize) {
+        self.write_u64(x as u64);
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -709,3 +709,49 @@ fn points_on_segments_split_them() {
         assert_eq!(cdt.constrained_edges(), expected, "round {round}");
     }
 }
+
+/// `point_hash` keys the Zobrist hash of the Steiner set, so it must agree with equality
+/// whatever form a point is built in (short or big, homogeneous or from ratios) and should
+/// separate distinct points: no two of some 19,000 nearby rationals, integers and points
+/// far beyond machine integers collide.
+#[test]
+fn point_hash_agrees_with_equality_and_separates_points() {
+    let big = BigInt::from(1u8) << 80;
+    for (xn, xd, yn, yd) in [(3, 4, -1, 2), (0, 1, 5, 1), (-7, 3, 0, 9)] {
+        let a = Point::from_ratios(xn, xd, yn, yd).unwrap();
+        let b = Point::new(
+            BigRational::new(BigInt::from(xn), BigInt::from(xd)),
+            BigRational::new(BigInt::from(yn), BigInt::from(yd)),
+        );
+        let c = Point::from_homogeneous(
+            BigInt::from(xn * yd) * &big,
+            BigInt::from(yn * xd) * &big,
+            BigInt::from(xd * yd) * &big,
+        )
+        .unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a, c);
+        assert_eq!(point_hash(&a), point_hash(&b));
+        assert_eq!(point_hash(&a), point_hash(&c));
+    }
+    let mut seen = std::collections::HashMap::new();
+    let mut points = BTreeSet::new();
+    let mut add = |p: Point| {
+        if let Some(q) = seen.insert(point_hash(&p), p.clone()) {
+            assert_eq!(q, p, "hash collision");
+        }
+        points.insert(p);
+    };
+    for x in -40..40 {
+        for y in -40..40 {
+            add(Point::from_i64(x, y));
+            add(Point::from_ratios(x, 3, y, 7).unwrap());
+            add(Point::from_ints(
+                BigInt::from(x) + &big,
+                BigInt::from(y) - &big,
+            ));
+        }
+    }
+    assert_eq!(seen.len(), points.len());
+    assert!(points.len() > 18_000, "{} distinct points", points.len());
+}
