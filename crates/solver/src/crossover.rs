@@ -33,7 +33,7 @@ use rand_core::RngCore;
 
 use crate::Engine;
 use crate::rng::below;
-use crate::warm_start::solution_from_cdt;
+use crate::warm_start::{input_cdt, solution_from_cdt};
 
 /// Disks with more Steiner points of `B` than this may hold at most a third of them.
 const SMALL_DISK: usize = 15;
@@ -149,11 +149,7 @@ pub fn crossover_until(
     let built;
     let base = match base {
         Some(base) => base,
-        None => match Cdt::new(
-            instance.points.clone(),
-            &instance.boundary,
-            &instance.constraints,
-        ) {
+        None => match input_cdt(instance) {
             Ok(cdt) => {
                 built = cdt;
                 &built

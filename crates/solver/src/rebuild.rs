@@ -25,6 +25,7 @@ use rand_pcg::Pcg64;
 
 use crate::Engine;
 use crate::crossover::{CrossoverOptions, crossover_until};
+use crate::warm_start::input_cdt;
 
 /// Improvement steps a rebuild runs after its repair.
 const IMPROVE_STEPS: u64 = 200;
@@ -87,12 +88,7 @@ impl RebuildLane {
             return None;
         }
         let small = n <= crate::exhaustive::SMALL_SESSION_MAX_POINTS;
-        let base = Cdt::new(
-            instance.points.clone(),
-            &instance.boundary,
-            &instance.constraints,
-        )
-        .ok()?;
+        let base = input_cdt(instance).ok()?;
         Some(RebuildLane {
             instance: instance.clone(),
             base,

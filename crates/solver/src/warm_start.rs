@@ -1,11 +1,21 @@
 //! Owns the conversions between a solution file and the search state: the CDT of a given
 //! solution's Steiner points (warm starts) and a state written out as a solution.
 
-use nonobtuse_cdt::{Cdt, Location, VertexId};
+use nonobtuse_cdt::{Cdt, CdtError, Location, VertexId};
 use nonobtuse_exact::Point;
 use nonobtuse_model::{Instance, Solution};
 
 use crate::WarmStartError;
+
+/// The CDT of `instance`'s input alone (no Steiner points): where every search, warm start,
+/// crossover and rebuild starts.
+pub(crate) fn input_cdt(instance: &Instance) -> Result<Cdt, CdtError> {
+    Cdt::new(
+        instance.points.clone(),
+        &instance.boundary,
+        &instance.constraints,
+    )
+}
 
 /// The CDT of `instance` with the Steiner points of `solution` inserted (a non-obtuse
 /// solution is the CDT of its points up to cocircular ties, so its edges are not needed; the
@@ -31,12 +41,7 @@ pub fn cdt_from_solution(instance: &Instance, solution: &Solution) -> Result<Cdt
             });
         }
     }
-    let mut cdt = Cdt::new(
-        instance.points.clone(),
-        &instance.boundary,
-        &instance.constraints,
-    )
-    .map_err(|source| WarmStartError::Triangulation {
+    let mut cdt = input_cdt(instance).map_err(|source| WarmStartError::Triangulation {
         uid: instance.uid.clone(),
         source,
     })?;

@@ -27,7 +27,7 @@ use crate::ortho::is_axis_parallel;
 use crate::rect::rectangle_points;
 use crate::rng::Seeded;
 use crate::strategy::{CONSTRUCTION_CANDIDATES, Strategy};
-use crate::warm_start::{cdt_from_solution, solution_from_cdt};
+use crate::warm_start::{cdt_from_solution, input_cdt, solution_from_cdt};
 use crate::{Phase, Snapshot, SolverError};
 use best::{Best, solution_of};
 
@@ -176,11 +176,7 @@ impl Engine {
     }
 
     fn start(instance: &Instance, seed: u64, start: Option<Cdt>) -> Result<Engine, CdtError> {
-        let cdt_initial = Cdt::new(
-            instance.points.clone(),
-            &instance.boundary,
-            &instance.constraints,
-        )?;
+        let cdt_initial = input_cdt(instance)?;
         let warm = start.is_some();
         let cdt = start.unwrap_or_else(|| cdt_initial.clone());
         let cdt_initial_obtuse = cdt_initial.obtuse_count();

@@ -409,12 +409,7 @@ impl SmallDriver {
 /// The CDT of the input alone (no Steiner points), the start of the complete search and the
 /// base of the global candidates.
 fn input_cdt(instance: &Instance) -> Result<Cdt, SolverError> {
-    Cdt::new(
-        instance.points.clone(),
-        &instance.boundary,
-        &instance.constraints,
-    )
-    .map_err(|source| SolverError::Triangulation {
+    crate::warm_start::input_cdt(instance).map_err(|source| SolverError::Triangulation {
         uid: instance.uid.clone(),
         source,
     })

@@ -11,6 +11,7 @@ use rand_pcg::Pcg64;
 
 use super::{CROSSOVER_SHARE, Message, WorkerReport, restart_seed};
 use crate::crossover::{CrossoverOptions, crossover_until};
+use crate::warm_start::input_cdt;
 use crate::{Clock, HistoryPoint, Session, SolverError, SolverOptions};
 
 fn session_options(seed: u64) -> SolverOptions {
@@ -303,12 +304,7 @@ impl Worker {
             Message::Adopt(b) => {
                 let mut start = b;
                 if self.crossover && self.base.is_none() {
-                    self.base = Cdt::new(
-                        self.instance.points.clone(),
-                        &self.instance.boundary,
-                        &self.instance.constraints,
-                    )
-                    .ok();
+                    self.base = input_cdt(&self.instance).ok();
                 }
                 if self.crossover
                     && let Some(base) = &self.base
